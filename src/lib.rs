@@ -1,0 +1,18 @@
+//! # sstruct — a preloaded compliant link for collaborative robots
+//!
+//! The n-DoF preloaded "S-structure" of *Development of n-DoF preloaded structures for impact
+//! mitigation in cobots* (Section 3.1), as exactly specified by MODEL.md, shipped as an FMI 2.0
+//! Co-Simulation FMU and a C library.
+//!
+//! Layers, each knowing only those above it in this list:
+//! - [`model`]: the physics (parameters, joint law, O(N) and dense formulations, statics,
+//!   outputs). No FMI, no C types.
+//! - [`integrate`]: RK4 and the [`integrate::Simulation`] that owns a beam's state and time.
+
+#![warn(missing_docs)]
+
+pub mod integrate;
+pub mod model;
+
+pub use integrate::Simulation;
+pub use model::{Loads, Params};

@@ -1,0 +1,17 @@
+//! The physics of the preloaded n-DoF S-structure (paper Section 3.1, fixed by MODEL.md).
+//!
+//! Nothing here knows about FMI or C. Symbols follow the paper: `y_l`, `theta`, `alpha`, `M0`,
+//! `k`, `f`, `c0`, `k_gnd_l`, `k_gnd_r`, `T_r`, `M_r`; y points up, angles are positive
+//! counter-clockwise, SI units throughout.
+
+pub mod chain;
+pub mod dense;
+pub mod joint;
+pub mod outputs;
+pub mod params;
+pub mod statics;
+
+pub use chain::{Chain, Energies, Loads};
+pub use joint::JointLaw;
+pub use outputs::Outputs;
+pub use params::{ParamError, Params};

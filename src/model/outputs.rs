@@ -1,0 +1,100 @@
+//! Post-processing: everything a user reads off one state (Section 3.1 kinematics, Section 3.2
+//! error analysis, energies). Computed in O(N), never on the integration hot path.
+
+use super::chain::{Chain, Energies, Loads};
+
+/// All outputs at one instant. Angles in rad (counter-clockwise positive), heights in m (+y up),
+/// torques in N m, forces in N, energies in J. Per-link vectors have `N` entries (link 1 at the
+/// clamp), per-joint vectors `N − 1` (joint 1 at the clamp).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Outputs {
+    /// Left-end height `y_l = p_0` (m).
+    pub y_l: f64,
+    /// Absolute link angles `theta_k` (rad), Eq. 9.
+    pub theta: Vec<f64>,
+    /// Joint angles `alpha_i = theta_{i+1} − theta_i` (rad).
+    pub alpha: Vec<f64>,
+    /// Barycenter heights `y_k` of the links, small-angle (m), Eq. 6.
+    pub y: Vec<f64>,
+    /// Barycenter heights with exact trigonometry, `y_l + l Σ_{j<k} sin theta_j + (l/2) sin theta_k` (m).
+    pub y_exact: Vec<f64>,
+    /// Elastic joint torques `M_i(alpha_i)` of Eq. 1 (N m), damping excluded.
+    pub m_joint: Vec<f64>,
+    /// Tip height `y_tip = p_N` (m).
+    pub y_tip: f64,
+    /// Tip vertical velocity (m/s).
+    pub v_tip: f64,
+    /// Tip vertical acceleration under the current inputs (m/s²).
+    pub a_tip: f64,
+    /// Tip angle `theta_tip = theta_N` (rad).
+    pub theta_tip: f64,
+    /// Tip angular velocity (rad/s).
+    pub omega_tip: f64,
+    /// Cable force `F_d` (N), ≥ 0, pulling the tip down; 0 without the impactor.
+    pub f_d: f64,
+    /// Cable elongation `e = y_tip − y_m − L_d` (m); slack for `e ≤ 0`.
+    pub cable_e: f64,
+    /// Drop-mass height `y_m` (m).
+    pub y_m: f64,
+    /// Drop-mass velocity `v_m` (m/s).
+    pub v_m: f64,
+    /// Small-angle error of the last barycenter, `eps_n` (m), Section 3.2.
+    pub eps_n: f64,
+    /// Relative small-angle error `eps_n,rel` (–), Section 3.2; 0 for a straight beam.
+    pub eps_rel: f64,
+    /// Energies (J).
+    pub energies: Energies,
+}
+
+impl Outputs {
+    /// Computes every output at state `x` under `loads` (see [`Chain`] for the layout).
+    pub fn compute(chain: &Chain, x: &[f64], loads: Loads) -> Outputs {
+        let n = chain.links();
+        let lay = chain.layout();
+        let l = chain.l();
+        let (p, v) = (&x[..=n], &x[lay.v()..lay.v() + n + 1]);
+        let theta: Vec<f64> = (1..=n).map(|k| (p[k] - p[k - 1]) / l).collect();
+        let alpha: Vec<f64> = (1..n).map(|i| theta[i] - theta[i - 1]).collect();
+        let y = (1..=n).map(|k| 0.5 * (p[k - 1] + p[k])).collect();
+        let m_joint = alpha
+            .iter()
+            .enumerate()
+            .map(|(i, &a)| chain.joint(i).torque(a))
+            .collect();
+        // Exact trigonometry (Section 3.2) and the error of the last barycenter.
+        let mut y_exact = Vec::with_capacity(n);
+        let (mut sum_sin, mut sum_err) = (0.0, 0.0);
+        for &t in &theta {
+            y_exact.push(p[0] + l * (sum_sin + 0.5 * t.sin()));
+            sum_sin += t.sin();
+            sum_err += t.sin() - t;
+        }
+        let t_n = theta[n - 1];
+        let eps_n = l * (sum_err - 0.5 * (t_n.sin() - t_n));
+        let denom = l * (sum_sin - 0.5 * t_n.sin());
+        let eps_rel = if denom != 0.0 { eps_n / denom } else { 0.0 };
+        let mut dx = vec![0.0; lay.dim()];
+        chain.derivative(x, loads, &mut dx);
+        let cable = chain.cable(x);
+        Outputs {
+            y_l: p[0],
+            y_tip: p[n],
+            v_tip: v[n],
+            a_tip: dx[lay.v() + n],
+            theta_tip: t_n,
+            omega_tip: (v[n] - v[n - 1]) / l,
+            f_d: cable.f_d,
+            cable_e: cable.e,
+            y_m: x[lay.y_m()],
+            v_m: x[lay.v_m()],
+            eps_n,
+            eps_rel,
+            energies: chain.energies(x),
+            theta,
+            alpha,
+            y,
+            y_exact,
+            m_joint,
+        }
+    }
+}

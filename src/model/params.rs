@@ -1,0 +1,396 @@
+//! Parameters of the S-structure and their defaults (MODEL.md, Table 1 of the paper).
+//!
+//! **Joint numbering.** Joint `i` sits between link `i` and link `i+1`; joint 1 is next to the
+//! grounded (left) end, link `N` carries the free tip. Table 1 numbers its joints from the free
+//! end, so in this order its preloads are *reversed*: `M0 = (2.72, 1.91, 1.32, 0.80, 0.39)` N m.
+//! Evidence (MODEL.md): with it every joint yields at about the same tip load (≈3 N, a designed
+//! beam), while numbered from the clamp joint 1 would already yield under the beam's own weight
+//! (1.20 N m > 0.39 N m); the paper's ≈1.5 % small-angle error and its `alpha < 0.2 rad` bound
+//! hold only with it; and with it the impactor's cable goes slack over the very interval the paper
+//! singles out (t = 0.65–0.85 s).
+
+use super::joint::{f_from_tolerance, JointLaw};
+use std::fmt;
+
+/// Number of links of the paper's prototype (a 6-segment beam, 5 preloaded joints).
+pub const DEFAULT_LINKS: usize = 6;
+/// Largest number of links the model accepts; beyond it a request is refused, not allocated.
+pub const MAX_LINKS: usize = 1_000_000;
+/// Table 1's preloads `M0_i` (N m) in the model's order, joint 1 at the clamp.
+pub const TABLE1_M0: [f64; 5] = [2.72, 1.91, 1.32, 0.80, 0.39];
+/// Design tip load (N) at which every joint of the prototype yields, gravity included (MODEL.md).
+pub const DESIGN_YIELD_LOAD: f64 = 2.977;
+/// Tolerance `eps_rel` of the atan law at `ALPHA_REF` used for the default `f` (Section 3.1).
+pub const EPS_REL_DEFAULT: f64 = 0.01;
+/// Reference angle (rad) of the default `f` rule.
+pub const ALPHA_REF_DEFAULT: f64 = 0.01;
+/// The paper's impact time (s): the default drop height makes the cable go taut then.
+pub const PAPER_IMPACT_TIME: f64 = 0.225;
+
+/// Every parameter of the model, SI units; built by [`Params::defaults`], checked by
+/// [`Params::validate`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params {
+    /// Number of links `N` (≥ 2); there are `N − 1` joints.
+    pub n: usize,
+    /// Link length `l` (m).
+    pub l: f64,
+    /// Link mass `m` (kg).
+    pub m: f64,
+    /// Link rotational inertia `J` about its barycenter (kg m²).
+    pub j: f64,
+    /// Joint viscous damping `c0` (N m s/rad), the same for every joint (`S = c0 EᵀE`).
+    pub c0: f64,
+    /// Gravity `g` (m/s²), acting in −y on every barycenter; 0 switches it off.
+    pub g: f64,
+    /// Ground spring on the left-end height `y_l` (N/m), Eq. 15.
+    pub k_gnd_l: f64,
+    /// Ground spring on the first link's angle `theta_1` (N m/rad), Eq. 15.
+    pub k_gnd_r: f64,
+    /// Joint stiffness `k_i` (N m/rad), one per joint, joint 1 at the clamp.
+    pub k: Vec<f64>,
+    /// Joint preload `M0_i` (N m), one per joint, joint 1 at the clamp.
+    pub m0: Vec<f64>,
+    /// Joint approximation factor `f_i` (1/rad), one per joint.
+    pub f: Vec<f64>,
+    /// Largest RK4 step `h_int` (s); a communication step is split into equal substeps ≤ `h_int`.
+    pub h_int: f64,
+    /// Start at the static equilibrium under gravity and the start loads (true), or at `q_start`.
+    pub init_static: bool,
+    /// Switch on the built-in impactor: a drop mass on a pull-only cable hanging from the tip.
+    pub impactor: bool,
+    /// Drop mass `m_d` (kg).
+    pub m_d: f64,
+    /// Cable stiffness `k_d` (N/m).
+    pub k_d: f64,
+    /// Cable damping `c_d` (N s/m).
+    pub c_d: f64,
+    /// Slack of the cable at release (m): the mass falls this far before the cable goes taut.
+    pub drop_height: f64,
+    /// Rest length of the cable `L_d` (m); only places the drop mass, the dynamics ignore it.
+    pub l_d: f64,
+    /// Start coordinates `q = (y_l, theta_1, alpha_1 … alpha_{N−1})` (m, rad) used when
+    /// `init_static` is false; velocities start at zero.
+    pub q_start: Vec<f64>,
+}
+
+impl Params {
+    /// MODEL.md's defaults for `n` links: Table 1 for `n = 6`; otherwise every joint yields at the
+    /// same tip load `T* = 2.977 N`: `M0_i = T* d_i + m g d_i²/(2 l)`, `d_i = (n − i) l`.
+    /// `n` is not checked here; [`Params::validate`] does.
+    pub fn defaults(n: usize) -> Params {
+        let (l, m, g) = (0.100, 0.098, 9.81);
+        let joints = n.saturating_sub(1);
+        let m0 = if n == DEFAULT_LINKS {
+            TABLE1_M0.to_vec()
+        } else {
+            default_preloads(n, l, m, g)
+        };
+        let f = f_from_tolerance(EPS_REL_DEFAULT, ALPHA_REF_DEFAULT);
+        Params {
+            n,
+            l,
+            m,
+            j: 8.167e-5,
+            c0: 0.3,
+            g,
+            k_gnd_l: 1e6,
+            k_gnd_r: 1e4,
+            k: vec![9.1875; joints],
+            m0,
+            f: vec![f; joints],
+            h_int: 1e-5,
+            init_static: true,
+            impactor: false,
+            m_d: 0.220,
+            k_d: 400.0,
+            c_d: 0.5,
+            drop_height: 0.5 * g * PAPER_IMPACT_TIME * PAPER_IMPACT_TIME,
+            l_d: 0.3,
+            q_start: vec![0.0; n + 1],
+        }
+    }
+
+    /// The defaults for `n` links, refusing `n < 2` or `n > MAX_LINKS` before allocating anything.
+    pub fn for_links(n: usize) -> Result<Params, ParamError> {
+        check_links(n)?;
+        Ok(Params::defaults(n))
+    }
+
+    /// The paper's test rig (Section 3.3): the defaults with the impactor switched on.
+    pub fn paper_rig() -> Params {
+        Params {
+            impactor: true,
+            ..Params::defaults(DEFAULT_LINKS)
+        }
+    }
+
+    /// Number of joints, `N − 1`.
+    pub fn joints(&self) -> usize {
+        self.n.saturating_sub(1)
+    }
+
+    /// The law of joint `i` (0-based here: `i = 0` is the paper's joint 1, at the clamp).
+    pub fn joint(&self, i: usize) -> JointLaw {
+        JointLaw {
+            m0: self.m0[i],
+            k: self.k[i],
+            f: self.f[i],
+        }
+    }
+
+    /// Checks every parameter; the error names the first bad one (FMU naming, 1-based indices).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_links(self.n)?;
+        let nj = self.joints();
+        for (name, v) in [("k", &self.k), ("M0", &self.m0), ("f", &self.f)] {
+            if v.len() != nj {
+                return Err(ParamError::WrongLength {
+                    name,
+                    expected: nj,
+                    got: v.len(),
+                });
+            }
+        }
+        if self.q_start.len() != self.n + 1 {
+            return Err(ParamError::WrongLength {
+                name: "q_start",
+                expected: self.n + 1,
+                got: self.q_start.len(),
+            });
+        }
+        use Rule::*;
+        let scalars = [
+            ("l", self.l, Positive),
+            ("m", self.m, Positive),
+            ("J", self.j, Positive),
+            ("c0", self.c0, NonNegative),
+            ("g", self.g, Finite),
+            ("k_gnd_l", self.k_gnd_l, Positive),
+            ("k_gnd_r", self.k_gnd_r, Positive),
+            ("h_int", self.h_int, Positive),
+            ("m_d", self.m_d, Positive),
+            ("k_d", self.k_d, Positive),
+            ("c_d", self.c_d, NonNegative),
+            ("drop_height", self.drop_height, NonNegative),
+            ("L_d", self.l_d, NonNegative),
+        ];
+        for (name, v, rule) in scalars {
+            rule.check(name.to_string(), v)?;
+        }
+        let arrays = [
+            ("k", &self.k, Positive),
+            ("M0", &self.m0, NonNegative),
+            ("f", &self.f, Positive),
+        ];
+        for (name, values, rule) in arrays {
+            for (i, &v) in values.iter().enumerate() {
+                rule.check(format!("{name}[{}]", i + 1), v)?;
+            }
+        }
+        for (i, &v) in self.q_start.iter().enumerate() {
+            Rule::Finite.check(q_start_name(i), v)?;
+        }
+        Ok(())
+    }
+}
+
+/// Refuses a structure size outside `2..=MAX_LINKS`.
+pub fn check_links(n: usize) -> Result<(), ParamError> {
+    if n < 2 {
+        Err(ParamError::TooFewLinks(n))
+    } else if n > MAX_LINKS {
+        Err(ParamError::TooManyLinks(n))
+    } else {
+        Ok(())
+    }
+}
+
+/// FMU name of start coordinate `i` of `q` (0-based): `y_l_start`, `theta_1_start`,
+/// `alpha_start[i−1]`.
+pub fn q_start_name(i: usize) -> String {
+    match i {
+        0 => "y_l_start".to_string(),
+        1 => "theta_1_start".to_string(),
+        _ => format!("alpha_start[{}]", i - 1),
+    }
+}
+
+/// MODEL.md's design rule for `N ≠ 6`: `M0_i = T* d_i + m g d_i²/(2 l)`, `d_i = (N − i) l` (N m).
+pub fn default_preloads(n: usize, l: f64, m: f64, g: f64) -> Vec<f64> {
+    (1..n)
+        .map(|i| {
+            let d = (n - i) as f64 * l;
+            DESIGN_YIELD_LOAD * d + m * g * d * d / (2.0 * l)
+        })
+        .collect()
+}
+
+#[derive(Clone, Copy)]
+enum Rule {
+    Finite,
+    Positive,
+    NonNegative,
+}
+
+impl Rule {
+    fn check(self, name: String, value: f64) -> Result<(), ParamError> {
+        if !value.is_finite() {
+            return Err(ParamError::NotFinite { name, value });
+        }
+        match self {
+            Rule::Positive if value <= 0.0 => Err(ParamError::NotPositive { name, value }),
+            Rule::NonNegative if value < 0.0 => Err(ParamError::Negative { name, value }),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// Why a set of parameters was refused; [`ParamError::name`] gives the parameter's FMU name.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamError {
+    /// `N < 2`: a beam needs two links and one joint.
+    TooFewLinks(usize),
+    /// `N > MAX_LINKS`.
+    TooManyLinks(usize),
+    /// A per-joint or per-coordinate vector has the wrong length.
+    WrongLength {
+        /// Parameter family.
+        name: &'static str,
+        /// Required length.
+        expected: usize,
+        /// Given length.
+        got: usize,
+    },
+    /// NaN or ±inf.
+    NotFinite {
+        /// Parameter name, e.g. `M0[2]`.
+        name: String,
+        /// The value given.
+        value: f64,
+    },
+    /// Must be > 0.
+    NotPositive {
+        /// Parameter name.
+        name: String,
+        /// The value given.
+        value: f64,
+    },
+    /// Must be ≥ 0.
+    Negative {
+        /// Parameter name.
+        name: String,
+        /// The value given.
+        value: f64,
+    },
+    /// `h_int` beyond the RK4 stability limit of the stiffest mode (s).
+    StepTooLarge {
+        /// The value given (s).
+        h_int: f64,
+        /// The largest stable step (s), from the stiffest mode at `alpha = 0`.
+        limit: f64,
+    },
+}
+
+impl ParamError {
+    /// FMU name of the offending parameter (`N` for the structure size).
+    pub fn name(&self) -> &str {
+        match self {
+            ParamError::TooFewLinks(_) | ParamError::TooManyLinks(_) => "N",
+            ParamError::WrongLength { name, .. } => name,
+            ParamError::NotFinite { name, .. }
+            | ParamError::NotPositive { name, .. }
+            | ParamError::Negative { name, .. } => name,
+            ParamError::StepTooLarge { .. } => "h_int",
+        }
+    }
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ParamError::TooFewLinks(n) => {
+                write!(f, "N = {n}: the structure needs at least 2 links (1 joint)")
+            }
+            ParamError::TooManyLinks(n) => {
+                write!(
+                    f,
+                    "N = {n}: more than the {MAX_LINKS} links this model accepts"
+                )
+            }
+            ParamError::WrongLength {
+                name,
+                expected,
+                got,
+            } => write!(f, "{name} has {got} entries, expected {expected}"),
+            ParamError::NotFinite { name, value } => {
+                write!(f, "{name} = {value}: must be a finite number")
+            }
+            ParamError::NotPositive { name, value } => {
+                write!(f, "{name} = {value}: must be > 0")
+            }
+            ParamError::Negative { name, value } => write!(f, "{name} = {value}: must be >= 0"),
+            ParamError::StepTooLarge { h_int, limit } => write!(
+                f,
+                "h_int = {h_int:e} s exceeds the RK4 stability limit {limit:.3e} s of the stiffest \
+                 mode (joint stiffness 2 M0 f/pi + k at alpha = 0); choose h_int <= {limit:.3e} s"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_for_many_sizes() {
+        for n in [2, 3, 6, 7, 50, 600] {
+            let p = Params::defaults(n);
+            p.validate().unwrap();
+            assert_eq!(p.m0.len(), n - 1);
+        }
+    }
+
+    #[test]
+    fn design_rule_reproduces_table1_within_12_percent() {
+        let rule = default_preloads(6, 0.1, 0.098, 9.81);
+        for (r, t) in rule.iter().zip(TABLE1_M0) {
+            // MODEL.md says "within 11 %"; joint 5 is 11.3 % off (0.346 vs 0.39 N m).
+            assert!((r - t).abs() / t < 0.12, "rule {r} vs table {t}");
+        }
+    }
+
+    #[test]
+    fn each_bad_parameter_is_named() {
+        type Case = (fn(&mut Params), &'static str);
+        let cases: [Case; 14] = [
+            (|p| p.n = 1, "N"),
+            (|p| p.l = 0.0, "l"),
+            (|p| p.m = -1.0, "m"),
+            (|p| p.j = f64::NAN, "J"),
+            (|p| p.c0 = -0.1, "c0"),
+            (|p| p.g = f64::INFINITY, "g"),
+            (|p| p.k[2] = 0.0, "k[3]"),
+            (|p| p.m0[1] = -1.0, "M0[2]"),
+            (|p| p.f[4] = 0.0, "f[5]"),
+            (|p| p.h_int = 0.0, "h_int"),
+            (|p| p.c_d = -1.0, "c_d"),
+            (|p| p.m_d = 0.0, "m_d"),
+            (|p| p.q_start[3] = f64::NAN, "alpha_start[2]"),
+            (|p| p.k.pop().map(drop).unwrap_or(()), "k"),
+        ];
+        for (mutate, name) in cases {
+            let mut p = Params::defaults(6);
+            mutate(&mut p);
+            let e = p.validate().unwrap_err();
+            assert_eq!(e.name(), name, "{e}");
+            assert!(e.to_string().contains(name.trim_end_matches(|c| c != '[')) || name == "N");
+        }
+        let mut p = Params::defaults(6);
+        p.n = MAX_LINKS + 1;
+        assert!(matches!(p.validate(), Err(ParamError::TooManyLinks(_))));
+    }
+}

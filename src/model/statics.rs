@@ -1,0 +1,326 @@
+//! Statics: the equilibrium under any tip loads, its closed forms, the yield loads and the static
+//! stiffness curve of Fig. 11.
+//!
+//! The general solver is Newton's method on `∂V/∂p = 0` in node heights with the analytic,
+//! pentadiagonal tangent stiffness, factored by banded Cholesky (O(N) per iteration). `V` is
+//! strictly convex (every joint law is strictly increasing), so the equilibrium is unique; a
+//! backtracking line search on `V` guards the iteration. The force evaluated is exactly the one
+//! the dynamics use ([`Chain::forces`] at zero velocity), so a static solution is an equilibrium
+//! of the integrated equations to rounding. The impactor's cable is slack at release and carries
+//! no load in statics.
+//!
+//! Closed forms (MODEL.md): in the linear model the static equations decouple; joint `i` obeys
+//! `M_i(alpha_i) = −Mb_i` with the bending moment
+//! `Mb_i = T_r (N−i) l + m g l (N−i)²/2 + M_r`, and `y_l = −(N m g + T_r)/k_gnd_l`,
+//! `theta_1 = −(T_r N l + m g l N²/2 + M_r)/k_gnd_r`.
+
+use super::chain::{Chain, Loads};
+use super::params::Params;
+use std::fmt;
+
+/// Result of the Newton solve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StaticSolution {
+    /// Node heights at equilibrium (m).
+    pub p: Vec<f64>,
+    /// Newton iterations used.
+    pub iterations: usize,
+    /// Largest remaining generalised force at the solution (N).
+    pub residual: f64,
+}
+
+/// Why the static solve failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StaticsError {
+    /// Newton did not converge in the iteration budget.
+    NoConvergence {
+        /// Iterations used.
+        iterations: usize,
+        /// Remaining generalised force (N).
+        residual: f64,
+    },
+    /// The loads or the iterate became non-finite.
+    NotFinite,
+}
+
+impl fmt::Display for StaticsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StaticsError::NoConvergence {
+                iterations,
+                residual,
+            } => write!(
+                f,
+                "static equilibrium: Newton did not converge in {iterations} iterations \
+                 (residual force {residual:e} N)"
+            ),
+            StaticsError::NotFinite => write!(f, "static equilibrium: non-finite loads or state"),
+        }
+    }
+}
+
+impl std::error::Error for StaticsError {}
+
+const MAX_ITERATIONS: usize = 200;
+
+/// Total potential energy at node heights `p` under `loads` (J), including the loads' potential
+/// `T_r y_tip + M_r theta_tip`; `−∂V/∂p` is [`Chain::forces`] at zero velocity.
+pub fn potential(chain: &Chain, p: &[f64], loads: Loads) -> f64 {
+    let n = chain.links();
+    let l = chain.l();
+    let mut v = 0.0;
+    for i in 1..n {
+        v += chain
+            .joint(i - 1)
+            .potential((p[i + 1] - 2.0 * p[i] + p[i - 1]) / l);
+    }
+    let (k_gnd_l, k_gnd_r) = chain.ground();
+    let theta_1 = (p[1] - p[0]) / l;
+    v += 0.5 * k_gnd_l * p[0] * p[0] + 0.5 * k_gnd_r * theta_1 * theta_1;
+    v += chain.m() * chain.g() * (1..=n).map(|k| 0.5 * (p[k - 1] + p[k])).sum::<f64>();
+    v + loads.t_r * p[n] + loads.m_r * (p[n] - p[n - 1]) / l
+}
+
+/// Equilibrium node heights under `loads`, by Newton from `guess` (or from the straight beam).
+pub fn equilibrium(
+    chain: &Chain,
+    loads: Loads,
+    guess: Option<&[f64]>,
+) -> Result<StaticSolution, StaticsError> {
+    if !(loads.t_r.is_finite() && loads.m_r.is_finite()) {
+        return Err(StaticsError::NotFinite);
+    }
+    let n = chain.links();
+    let mut p = match guess {
+        Some(g) => g.to_vec(),
+        None => vec![0.0; n + 1],
+    };
+    let zero = vec![0.0; n + 1];
+    let mut q = vec![0.0; n + 1];
+    let mut trial = vec![0.0; n + 1];
+    let mut band = Pentadiagonal::new(n + 1);
+    let norm = |v: &[f64]| v.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    chain.forces(&p, &zero, loads.t_r, loads.m_r, &mut q);
+    let mut polish = 0;
+    for it in 1..=MAX_ITERATIONS {
+        tangent_stiffness(chain, &p, &mut band);
+        let mut delta = q.clone();
+        band.factor_and_solve(&mut delta);
+        // Backtracking on V; a step that lowers the residual is accepted too, because near the
+        // solution V's changes are below its rounding.
+        let v0 = potential(chain, &p, loads);
+        let slope: f64 = -q.iter().zip(&delta).map(|(a, b)| a * b).sum::<f64>();
+        let r0 = norm(&q);
+        let mut t = 1.0;
+        let mut accepted = false;
+        for _ in 0..60 {
+            for kk in 0..=n {
+                trial[kk] = p[kk] + t * delta[kk];
+            }
+            let mut q_trial = vec![0.0; n + 1];
+            chain.forces(&trial, &zero, loads.t_r, loads.m_r, &mut q_trial);
+            let v1 = potential(chain, &trial, loads);
+            if v1 <= v0 + 1e-4 * t * slope || norm(&q_trial) < r0 {
+                q = q_trial;
+                accepted = true;
+                break;
+            }
+            t *= 0.5;
+        }
+        if !accepted {
+            // no step improves V or the residual: we are at rounding level
+            return Ok(StaticSolution {
+                p,
+                iterations: it,
+                residual: r0,
+            });
+        }
+        std::mem::swap(&mut p, &mut trial);
+        if !p.iter().all(|x| x.is_finite()) {
+            return Err(StaticsError::NotFinite);
+        }
+        let step = t * norm(&delta);
+        if step <= 8.0 * f64::EPSILON * (norm(&p) + 1e-3 * chain.l()) {
+            polish += 1;
+            if polish == 2 {
+                return Ok(StaticSolution {
+                    p,
+                    iterations: it,
+                    residual: norm(&q),
+                });
+            }
+        }
+    }
+    Err(StaticsError::NoConvergence {
+        iterations: MAX_ITERATIONS,
+        residual: norm(&q),
+    })
+}
+
+/// The analytic tangent stiffness `∂²V/∂p²` at `p` (pentadiagonal, N/m).
+fn tangent_stiffness(chain: &Chain, p: &[f64], k: &mut Pentadiagonal) {
+    let n = chain.links();
+    let il2 = 1.0 / (chain.l() * chain.l());
+    k.clear();
+    for i in 1..n {
+        let alpha = (p[i + 1] - 2.0 * p[i] + p[i - 1]) / chain.l();
+        let s = chain.joint(i - 1).stiffness(alpha) * il2;
+        // s · w wᵀ with w = (1, −2, 1) on nodes i−1, i, i+1
+        k.d0[i - 1] += s;
+        k.d0[i] += 4.0 * s;
+        k.d0[i + 1] += s;
+        k.d1[i - 1] -= 2.0 * s;
+        k.d1[i] -= 2.0 * s;
+        k.d2[i - 1] += s;
+    }
+    let (k_gnd_l, k_gnd_r) = chain.ground();
+    let r = k_gnd_r * il2;
+    k.d0[0] += k_gnd_l + r;
+    k.d0[1] += r;
+    k.d1[0] -= r;
+}
+
+/// A symmetric positive definite pentadiagonal matrix: diagonal `d0`, first and second
+/// super-diagonals `d1`, `d2`.
+struct Pentadiagonal {
+    d0: Vec<f64>,
+    d1: Vec<f64>,
+    d2: Vec<f64>,
+}
+
+impl Pentadiagonal {
+    fn new(n: usize) -> Self {
+        Pentadiagonal {
+            d0: vec![0.0; n],
+            d1: vec![0.0; n],
+            d2: vec![0.0; n],
+        }
+    }
+
+    fn clear(&mut self) {
+        for v in [&mut self.d0, &mut self.d1, &mut self.d2] {
+            v.iter_mut().for_each(|x| *x = 0.0);
+        }
+    }
+
+    /// Banded Cholesky `K = L Lᵀ` (bandwidth 2), then solves `K x = b` in place.
+    fn factor_and_solve(&mut self, b: &mut [f64]) {
+        let n = self.d0.len();
+        // L's diagonal, first and second sub-diagonals overwrite d0, d1, d2.
+        for i in 0..n {
+            let e1m = if i >= 1 { self.d1[i - 1] } else { 0.0 };
+            let e2m = if i >= 2 { self.d2[i - 2] } else { 0.0 };
+            let e2m1 = if i >= 1 { self.d2[i - 1] } else { 0.0 };
+            let dii = (self.d0[i] - e1m * e1m - e2m * e2m).sqrt();
+            self.d0[i] = dii;
+            self.d1[i] = (self.d1[i] - e2m1 * e1m) / dii;
+            self.d2[i] /= dii;
+        }
+        for i in 0..n {
+            let mut y = b[i];
+            if i >= 1 {
+                y -= self.d1[i - 1] * b[i - 1];
+            }
+            if i >= 2 {
+                y -= self.d2[i - 2] * b[i - 2];
+            }
+            b[i] = y / self.d0[i];
+        }
+        for i in (0..n).rev() {
+            let mut x = b[i];
+            if i + 1 < n {
+                x -= self.d1[i] * b[i + 1];
+            }
+            if i + 2 < n {
+                x -= self.d2[i] * b[i + 2];
+            }
+            b[i] = x / self.d0[i];
+        }
+    }
+}
+
+/// Bending moment `Mb_i` at joint `i` (1-based) under `loads` (N m):
+/// `T_r (N−i) l + m g l (N−i)²/2 + M_r`.
+pub fn bending_moment(params: &Params, i: usize, loads: Loads) -> f64 {
+    let d = (params.n - i) as f64;
+    loads.t_r * d * params.l + params.m * params.g * params.l * d * d / 2.0 + loads.m_r
+}
+
+/// The closed-form equilibrium `q = (y_l, theta_1, alpha_1 … alpha_{N−1})` (m, rad).
+pub fn closed_form(params: &Params, loads: Loads) -> Vec<f64> {
+    let n = params.n as f64;
+    let (l, w) = (params.l, params.m * params.g);
+    let mut q = Vec::with_capacity(params.n + 1);
+    q.push(-(n * w + loads.t_r) / params.k_gnd_l);
+    q.push(-(loads.t_r * n * l + w * l * n * n / 2.0 + loads.m_r) / params.k_gnd_r);
+    for i in 1..params.n {
+        q.push(
+            params
+                .joint(i - 1)
+                .angle_at(-bending_moment(params, i, loads)),
+        );
+    }
+    q
+}
+
+/// The tip loads at which a joint reaches its preload, `|Mb_i| = M0_i` (N), with `M_r` held.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct YieldLoad {
+    /// Joint number, 1-based from the clamp.
+    pub joint: usize,
+    /// Downward tip load `T_r > 0` side: `Mb_i = +M0_i` (N).
+    pub down: f64,
+    /// Upward side: `Mb_i = −M0_i` (N, negative unless gravity or `M_r` dominate).
+    pub up: f64,
+}
+
+/// The analytic yield loads of every joint under a held tip torque `m_r` (N m).
+pub fn yield_loads(params: &Params, m_r: f64) -> Vec<YieldLoad> {
+    (1..params.n)
+        .map(|i| {
+            let d = (params.n - i) as f64 * params.l;
+            let rest = bending_moment(params, i, Loads { t_r: 0.0, m_r });
+            let m0 = params.m0[i - 1];
+            YieldLoad {
+                joint: i,
+                down: (m0 - rest) / d,
+                up: (-m0 - rest) / d,
+            }
+        })
+        .collect()
+}
+
+/// One point of the static stiffness curve (Fig. 11).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CurvePoint {
+    /// Tip load `T_r` (N), positive down.
+    pub t_r: f64,
+    /// Tip height `y_tip = p_N` at equilibrium (m).
+    pub y_tip: f64,
+    /// Tip deflection from the unloaded (gravity-only) equilibrium, `y_tip(T_r) − y_tip(0)` (m).
+    pub deflection: f64,
+}
+
+/// Static stiffness curve: the equilibrium tip height for each tip load in `t_r` (N), with `M_r`
+/// held at `m_r`; each solve starts from its neighbour's solution (continuation).
+pub fn stiffness_curve(
+    chain: &Chain,
+    t_r: &[f64],
+    m_r: f64,
+) -> Result<Vec<CurvePoint>, StaticsError> {
+    let n = chain.links();
+    let reference = equilibrium(chain, Loads { t_r: 0.0, m_r }, None)?;
+    let y0 = reference.p[n];
+    let mut guess = reference.p;
+    let mut out = Vec::with_capacity(t_r.len());
+    for &t in t_r {
+        let sol = equilibrium(chain, Loads { t_r: t, m_r }, Some(&guess))?;
+        out.push(CurvePoint {
+            t_r: t,
+            y_tip: sol.p[n],
+            deflection: sol.p[n] - y0,
+        });
+        guess = sol.p;
+    }
+    Ok(out)
+}
