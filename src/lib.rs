@@ -8,11 +8,15 @@
 //! - [`model`]: the physics (parameters, joint law, O(N) and dense formulations, statics,
 //!   outputs). No FMI, no C types.
 //! - [`integrate`]: RK4 and the [`integrate::Simulation`] that owns a beam's state and time.
+//! - [`variables`]: the one table of variables (names, value references, units, descriptions).
+//! - [`instance`]: a beam behind that table, read and written by variable.
 
 #![warn(missing_docs)]
 
+pub mod instance;
 pub mod integrate;
 pub mod model;
+pub mod variables;
 
 pub use integrate::Simulation;
 pub use model::{Loads, Params};

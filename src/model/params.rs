@@ -159,39 +159,79 @@ impl Params {
                 got: self.q_start.len(),
             });
         }
-        use Rule::*;
-        let scalars = [
-            ("l", self.l, Positive),
-            ("m", self.m, Positive),
-            ("J", self.j, Positive),
-            ("c0", self.c0, NonNegative),
-            ("g", self.g, Finite),
-            ("k_gnd_l", self.k_gnd_l, Positive),
-            ("k_gnd_r", self.k_gnd_r, Positive),
-            ("h_int", self.h_int, Positive),
-            ("m_d", self.m_d, Positive),
-            ("k_d", self.k_d, Positive),
-            ("c_d", self.c_d, NonNegative),
-            ("drop_height", self.drop_height, NonNegative),
-            ("L_d", self.l_d, NonNegative),
-        ];
-        for (name, v, rule) in scalars {
-            rule.check(name.to_string(), v)?;
-        }
-        let arrays = [
-            ("k", &self.k, Positive),
-            ("M0", &self.m0, NonNegative),
-            ("f", &self.f, Positive),
-        ];
-        for (name, values, rule) in arrays {
-            for (i, &v) in values.iter().enumerate() {
-                rule.check(format!("{name}[{}]", i + 1), v)?;
+        for &(name, rule) in RULES {
+            match self.field(name) {
+                Field::Scalar(v) => rule.check(name.to_string(), v)?,
+                Field::PerJoint(values) => {
+                    for (i, &v) in values.iter().enumerate() {
+                        rule.check(format!("{name}[{}]", i + 1), v)?;
+                    }
+                }
             }
         }
         for (i, &v) in self.q_start.iter().enumerate() {
             Rule::Finite.check(q_start_name(i), v)?;
         }
         Ok(())
+    }
+}
+
+/// The admissible range of every real parameter, by FMU name (the start coordinates are only
+/// required to be finite).
+pub const RULES: &[(&str, Rule)] = &[
+    ("l", Rule::Positive),
+    ("m", Rule::Positive),
+    ("J", Rule::Positive),
+    ("c0", Rule::NonNegative),
+    ("g", Rule::Finite),
+    ("k_gnd_l", Rule::Positive),
+    ("k_gnd_r", Rule::Positive),
+    ("k", Rule::Positive),
+    ("M0", Rule::NonNegative),
+    ("f", Rule::Positive),
+    ("h_int", Rule::Positive),
+    ("m_d", Rule::Positive),
+    ("k_d", Rule::Positive),
+    ("c_d", Rule::NonNegative),
+    ("drop_height", Rule::NonNegative),
+    ("L_d", Rule::NonNegative),
+];
+
+/// The rule for the real parameter family `name` (FMU name without index); start coordinates
+/// and unknown names are only required to be finite.
+pub fn rule_of(name: &str) -> Rule {
+    RULES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map_or(Rule::Finite, |&(_, r)| r)
+}
+
+enum Field<'a> {
+    Scalar(f64),
+    PerJoint(&'a [f64]),
+}
+
+impl Params {
+    fn field(&self, name: &str) -> Field<'_> {
+        match name {
+            "l" => Field::Scalar(self.l),
+            "m" => Field::Scalar(self.m),
+            "J" => Field::Scalar(self.j),
+            "c0" => Field::Scalar(self.c0),
+            "g" => Field::Scalar(self.g),
+            "k_gnd_l" => Field::Scalar(self.k_gnd_l),
+            "k_gnd_r" => Field::Scalar(self.k_gnd_r),
+            "k" => Field::PerJoint(&self.k),
+            "M0" => Field::PerJoint(&self.m0),
+            "f" => Field::PerJoint(&self.f),
+            "h_int" => Field::Scalar(self.h_int),
+            "m_d" => Field::Scalar(self.m_d),
+            "k_d" => Field::Scalar(self.k_d),
+            "c_d" => Field::Scalar(self.c_d),
+            "drop_height" => Field::Scalar(self.drop_height),
+            "L_d" => Field::Scalar(self.l_d),
+            _ => unreachable!("RULES names only fields of Params"),
+        }
     }
 }
 
@@ -226,15 +266,20 @@ pub fn default_preloads(n: usize, l: f64, m: f64, g: f64) -> Vec<f64> {
         .collect()
 }
 
-#[derive(Clone, Copy)]
-enum Rule {
+/// The admissible range of one real parameter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rule {
+    /// Any finite number.
     Finite,
+    /// Finite and > 0.
     Positive,
+    /// Finite and ≥ 0.
     NonNegative,
 }
 
 impl Rule {
-    fn check(self, name: String, value: f64) -> Result<(), ParamError> {
+    /// Checks `value` against the rule; the error carries `name`.
+    pub fn check(self, name: String, value: f64) -> Result<(), ParamError> {
         if !value.is_finite() {
             return Err(ParamError::NotFinite { name, value });
         }

@@ -1,0 +1,471 @@
+//! One beam behind the variable table: parameters and inputs as set, and, once initialised, its
+//! [`Simulation`]. This is what the FMU instance and the C API's handle both wrap; it knows
+//! nothing of FMI states or C types, only which variable may be read or written when.
+//!
+//! Reading an output before initialisation gives the value the initial state would have with
+//! the parameters as set so far (the equilibrium is computed on demand and cached), which is
+//! what an importer reading outputs in Initialization Mode expects.
+
+use crate::integrate::{InitError, Simulation, StepError};
+use crate::model::chain::{Chain, Loads};
+use crate::model::outputs::Outputs;
+use crate::model::params::{rule_of, ParamError, Params};
+use crate::model::statics::{self, YieldLoad};
+use crate::variables::{Causality, LookupError, Table, Var, VarType, Variable};
+use std::cell::RefCell;
+use std::fmt;
+
+/// Why a variable could not be read or written.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AccessError {
+    /// No such value reference or name.
+    Lookup(LookupError),
+    /// The variable has another FMI type than the accessor.
+    WrongType {
+        /// Variable name.
+        name: String,
+        /// Its type.
+        actual: VarType,
+        /// The accessor's type.
+        requested: VarType,
+    },
+    /// The variable cannot be written now (an output, a constant, a parameter after
+    /// initialisation).
+    NotSettable {
+        /// Variable name.
+        name: String,
+        /// Why.
+        why: &'static str,
+    },
+    /// The value is outside the parameter's range.
+    Invalid(ParamError),
+    /// A Boolean was given something other than 0 or 1.
+    NotBoolean {
+        /// Variable name.
+        name: String,
+        /// The value given.
+        value: f64,
+    },
+    /// The initial state could not be computed with the parameters as set.
+    Init(InitError),
+}
+
+impl fmt::Display for AccessError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            AccessError::Lookup(e) => write!(f, "{e}"),
+            AccessError::WrongType {
+                name,
+                actual,
+                requested,
+            } => write!(f, "variable {name} is {actual:?}, not {requested:?}"),
+            AccessError::NotSettable { name, why } => write!(f, "variable {name} {why}"),
+            AccessError::Invalid(e) => write!(f, "{e}"),
+            AccessError::NotBoolean { name, value } => {
+                write!(f, "{name} = {value}: a Boolean takes 0 (false) or 1 (true)")
+            }
+            AccessError::Init(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for AccessError {}
+
+impl From<LookupError> for AccessError {
+    fn from(e: LookupError) -> Self {
+        AccessError::Lookup(e)
+    }
+}
+
+/// Values derived on demand and dropped whenever anything is set or stepped.
+#[derive(Clone, Debug, Default)]
+struct Cache {
+    /// The initial state for the parameters as set, before `initialize`.
+    provisional: Option<Simulation>,
+    outputs: Option<Outputs>,
+    h_stable: Option<f64>,
+    yields: Option<Vec<YieldLoad>>,
+}
+
+/// A beam with by-variable access (see the module doc).
+#[derive(Clone, Debug)]
+pub struct Instance {
+    table: Table,
+    params: Params,
+    loads: Loads,
+    t_start: f64,
+    sim: Option<Simulation>,
+    cache: RefCell<Cache>,
+}
+
+impl Instance {
+    /// A beam of `n` links with MODEL.md's defaults, not yet initialised.
+    pub fn new(n: usize) -> Result<Instance, ParamError> {
+        let params = Params::for_links(n)?;
+        Ok(Instance {
+            table: Table::new(n),
+            params,
+            loads: Loads::default(),
+            t_start: 0.0,
+            sim: None,
+            cache: RefCell::default(),
+        })
+    }
+
+    /// Rebuilds an instance from its parts (FMU state restore): parameters, inputs, start time
+    /// and, when initialised, the simulation.
+    pub fn from_parts(params: Params, loads: Loads, t_start: f64, sim: Option<Simulation>) -> Self {
+        Instance {
+            table: Table::new(params.n),
+            params,
+            loads,
+            t_start,
+            sim,
+            cache: RefCell::default(),
+        }
+    }
+
+    /// Back to the state of [`Instance::new`]: defaults, zero inputs, not initialised.
+    pub fn reset(&mut self) {
+        let n = self.params.n;
+        self.params = Params::defaults(n);
+        self.loads = Loads::default();
+        self.t_start = 0.0;
+        self.sim = None;
+        self.invalidate();
+    }
+
+    /// The variable table for this `N`.
+    pub fn table(&self) -> &Table {
+        &self.table
+    }
+    /// The parameters as set.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+    /// The inputs as set.
+    pub fn loads(&self) -> Loads {
+        self.loads
+    }
+    /// Start time (s) used by [`Instance::initialize`].
+    pub fn t_start(&self) -> f64 {
+        self.t_start
+    }
+    /// Sets the start time (s) (before initialisation).
+    pub fn set_t_start(&mut self, t: f64) {
+        self.t_start = t;
+        self.invalidate();
+    }
+    /// The running simulation, once initialised.
+    pub fn simulation(&self) -> Option<&Simulation> {
+        self.sim.as_ref()
+    }
+    /// Whether [`Instance::initialize`] has succeeded.
+    pub fn is_initialized(&self) -> bool {
+        self.sim.is_some()
+    }
+    /// Current time (s): the simulation's, or the start time before initialisation.
+    pub fn time(&self) -> f64 {
+        self.sim.as_ref().map_or(self.t_start, Simulation::time)
+    }
+
+    /// Validates every parameter and computes the initial state at the start time.
+    pub fn initialize(&mut self) -> Result<(), InitError> {
+        let provisional = self.cache.get_mut().provisional.take();
+        let sim = match provisional {
+            Some(s) => s,
+            None => Simulation::new(self.params.clone(), self.loads, self.t_start)?,
+        };
+        self.sim = Some(sim);
+        self.invalidate();
+        Ok(())
+    }
+
+    /// Advances the simulation to `t_end` (s), re-anchored at `t_from` (s), with the inputs as set.
+    pub fn advance(&mut self, t_from: f64, t_end: f64) -> Result<u64, StepError> {
+        let loads = self.loads;
+        let sim = self
+            .sim
+            .as_mut()
+            .ok_or(StepError::BadInterval { t: t_from, t_end })?;
+        sim.set_time(t_from);
+        sim.set_loads(loads);
+        let r = sim.advance_to(t_end);
+        self.invalidate();
+        r
+    }
+
+    fn invalidate(&mut self) {
+        let c = self.cache.get_mut();
+        c.outputs = None;
+        if self.sim.is_some() {
+            c.provisional = None;
+        }
+    }
+
+    fn invalidate_all(&mut self) {
+        *self.cache.get_mut() = Cache::default();
+    }
+
+    /// Reads any variable as a real number (Booleans as 0/1, `N` as its value).
+    pub fn get(&self, vr: u32) -> Result<f64, AccessError> {
+        let v = self.table.by_vr(vr)?;
+        self.get_var(&v)
+    }
+
+    /// Reads a variable by name.
+    pub fn get_by_name(&self, name: &str) -> Result<f64, AccessError> {
+        let v = self.table.by_name(name)?;
+        self.get_var(&v)
+    }
+
+    /// Reads variable `v`.
+    pub fn get_var(&self, v: &Variable) -> Result<f64, AccessError> {
+        let i = v.element();
+        let p = &self.params;
+        let b = |x: bool| f64::from(u8::from(x));
+        Ok(match v.family.var {
+            Var::Time => self.time(),
+            Var::N => p.n as f64,
+            Var::L => p.l,
+            Var::M => p.m,
+            Var::J => p.j,
+            Var::C0 => p.c0,
+            Var::G => p.g,
+            Var::KGndL => p.k_gnd_l,
+            Var::KGndR => p.k_gnd_r,
+            Var::K => p.k[i],
+            Var::M0 => p.m0[i],
+            Var::F => p.f[i],
+            Var::HInt => p.h_int,
+            Var::InitStatic => b(p.init_static),
+            Var::Impactor => b(p.impactor),
+            Var::MD => p.m_d,
+            Var::KD => p.k_d,
+            Var::CD => p.c_d,
+            Var::DropHeight => p.drop_height,
+            Var::LD => p.l_d,
+            Var::YLStart => p.q_start[0],
+            Var::Theta1Start => p.q_start[1],
+            Var::AlphaStart => p.q_start[2 + i],
+            Var::HStable => self.h_stable()?,
+            Var::TYieldDown => self.yield_load(i)?.down,
+            Var::TYieldUp => self.yield_load(i)?.up,
+            Var::TR => self.loads.t_r,
+            Var::MR => self.loads.m_r,
+            _ => return self.with_outputs(|o| output(o, v.family.var, i)),
+        })
+    }
+
+    fn h_stable(&self) -> Result<f64, AccessError> {
+        if let Some(h) = self.cache.borrow().h_stable {
+            return Ok(h);
+        }
+        let chain = Chain::new(&self.params).map_err(AccessError::Invalid)?;
+        let h = chain.rk4_stability_limit();
+        self.cache.borrow_mut().h_stable = Some(h);
+        Ok(h)
+    }
+
+    fn yield_load(&self, i: usize) -> Result<YieldLoad, AccessError> {
+        if let Some(y) = &self.cache.borrow().yields {
+            return Ok(y[i]);
+        }
+        self.params.validate().map_err(AccessError::Invalid)?;
+        let y = statics::yield_loads(&self.params, 0.0);
+        let out = y[i];
+        self.cache.borrow_mut().yields = Some(y);
+        Ok(out)
+    }
+
+    fn with_outputs<R>(&self, f: impl FnOnce(&Outputs) -> R) -> Result<R, AccessError> {
+        if let Some(o) = &self.cache.borrow().outputs {
+            return Ok(f(o));
+        }
+        let outputs = match &self.sim {
+            Some(sim) => sim.outputs(),
+            None => {
+                let mut cache = self.cache.borrow_mut();
+                if cache.provisional.is_none() {
+                    let sim = Simulation::new(self.params.clone(), self.loads, self.t_start)
+                        .map_err(AccessError::Init)?;
+                    cache.provisional = Some(sim);
+                }
+                let sim = cache.provisional.as_mut().expect("just set");
+                sim.set_loads(self.loads);
+                sim.outputs()
+            }
+        };
+        let r = f(&outputs);
+        self.cache.borrow_mut().outputs = Some(outputs);
+        Ok(r)
+    }
+
+    /// Writes any settable variable from a real number (Booleans take 0/1). Parameters only
+    /// before initialisation; inputs at any time (a non-finite input is refused when stepping).
+    pub fn set(&mut self, vr: u32, value: f64) -> Result<(), AccessError> {
+        let v = self.table.by_vr(vr)?;
+        self.set_var(&v, value)
+    }
+
+    /// Writes a variable by name.
+    pub fn set_by_name(&mut self, name: &str, value: f64) -> Result<(), AccessError> {
+        let v = self.table.by_name(name)?;
+        self.set_var(&v, value)
+    }
+
+    /// Writes variable `v`.
+    pub fn set_var(&mut self, v: &Variable, value: f64) -> Result<(), AccessError> {
+        let fam = v.family;
+        let not_settable = |why| AccessError::NotSettable {
+            name: v.name(),
+            why,
+        };
+        match fam.causality {
+            Causality::Input => {
+                match fam.var {
+                    Var::TR => self.loads.t_r = value,
+                    _ => self.loads.m_r = value,
+                }
+                if let Some(sim) = self.sim.as_mut() {
+                    sim.set_loads(self.loads);
+                }
+                // the provisional equilibrium depends on the start loads
+                if self.sim.is_none() {
+                    self.invalidate_all();
+                } else {
+                    self.invalidate();
+                }
+                return Ok(());
+            }
+            Causality::Parameter if fam.variability != crate::variables::Variability::Constant => {}
+            Causality::Parameter => return Err(not_settable("is a constant")),
+            Causality::CalculatedParameter => {
+                return Err(not_settable("is a calculated parameter"))
+            }
+            Causality::Output => return Err(not_settable("is an output")),
+            Causality::Independent => return Err(not_settable("is the independent variable")),
+        }
+        if self.sim.is_some() {
+            return Err(not_settable(
+                "is a fixed parameter and cannot change after initialisation",
+            ));
+        }
+        if fam.ty == VarType::Boolean {
+            if value != 0.0 && value != 1.0 {
+                return Err(AccessError::NotBoolean {
+                    name: v.name(),
+                    value,
+                });
+            }
+        } else {
+            rule_of(fam.name)
+                .check(v.name(), value)
+                .map_err(AccessError::Invalid)?;
+        }
+        let i = v.element();
+        let p = &mut self.params;
+        match fam.var {
+            Var::L => p.l = value,
+            Var::M => p.m = value,
+            Var::J => p.j = value,
+            Var::C0 => p.c0 = value,
+            Var::G => p.g = value,
+            Var::KGndL => p.k_gnd_l = value,
+            Var::KGndR => p.k_gnd_r = value,
+            Var::K => p.k[i] = value,
+            Var::M0 => p.m0[i] = value,
+            Var::F => p.f[i] = value,
+            Var::HInt => p.h_int = value,
+            Var::InitStatic => p.init_static = value == 1.0,
+            Var::Impactor => p.impactor = value == 1.0,
+            Var::MD => p.m_d = value,
+            Var::KD => p.k_d = value,
+            Var::CD => p.c_d = value,
+            Var::DropHeight => p.drop_height = value,
+            Var::LD => p.l_d = value,
+            Var::YLStart => p.q_start[0] = value,
+            Var::Theta1Start => p.q_start[1] = value,
+            Var::AlphaStart => p.q_start[2 + i] = value,
+            _ => return Err(not_settable("is not a settable parameter")),
+        }
+        self.invalidate_all();
+        Ok(())
+    }
+}
+
+/// The output `var` (element `i`) of `o`.
+fn output(o: &Outputs, var: Var, i: usize) -> f64 {
+    let e = &o.energies;
+    match var {
+        Var::YL => o.y_l,
+        Var::Theta => o.theta[i],
+        Var::Alpha => o.alpha[i],
+        Var::Y => o.y[i],
+        Var::YExact => o.y_exact[i],
+        Var::MJoint => o.m_joint[i],
+        Var::YTip => o.y_tip,
+        Var::VTip => o.v_tip,
+        Var::ATip => o.a_tip,
+        Var::ThetaTip => o.theta_tip,
+        Var::OmegaTip => o.omega_tip,
+        Var::FD => o.f_d,
+        Var::ECable => o.cable_e,
+        Var::YM => o.y_m,
+        Var::VM => o.v_m,
+        Var::EpsN => o.eps_n,
+        Var::EpsRel => o.eps_rel,
+        Var::EKin => e.kinetic,
+        Var::EPot => e.potential(),
+        Var::EDiss => e.dissipated,
+        Var::WExt => e.external_work,
+        Var::EJoint => e.joints,
+        Var::EGround => e.ground,
+        Var::EGrav => e.gravity,
+        Var::EImpactor => e.impactor,
+        Var::EBalance => e.balance(),
+        // every non-output Var is handled by `Instance::get_var` before it reaches here
+        _ => f64::NAN,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_variable_reads_finite_before_and_after_init() {
+        let mut inst = Instance::new(6).unwrap();
+        for v in inst.table().clone().iter() {
+            let x = inst.get_var(&v).unwrap();
+            assert!(x.is_finite(), "{} = {x}", v.name());
+        }
+        inst.set_by_name("impactor", 1.0).unwrap();
+        inst.initialize().unwrap();
+        inst.advance(0.0, 0.25).unwrap();
+        for v in inst.table().clone().iter() {
+            assert!(inst.get_var(&v).unwrap().is_finite(), "{}", v.name());
+        }
+        assert!(inst.get_by_name("F_d").unwrap() > 0.0);
+    }
+
+    #[test]
+    fn set_rules() {
+        let mut inst = Instance::new(6).unwrap();
+        let e = inst.set_by_name("m", -1.0).unwrap_err();
+        assert!(
+            matches!(e, AccessError::Invalid(ParamError::NotPositive { .. })),
+            "{e}"
+        );
+        assert!(inst.set_by_name("M0[2]", f64::NAN).is_err());
+        assert!(inst.set_by_name("impactor", 0.5).is_err());
+        assert!(inst.set_by_name("y_tip", 1.0).is_err());
+        assert!(inst.set_by_name("N", 7.0).is_err());
+        inst.set_by_name("M0[2]", 2.0).unwrap();
+        assert_eq!(inst.get_by_name("M0[2]").unwrap(), 2.0);
+        inst.initialize().unwrap();
+        assert!(inst.set_by_name("M0[2]", 2.5).is_err());
+        inst.set_by_name("T_r", 1.0).unwrap();
+        assert_eq!(inst.get_by_name("T_r").unwrap(), 1.0);
+    }
+}

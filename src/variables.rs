@@ -1,0 +1,698 @@
+//! The one table of variables: the single source of truth for the generated
+//! `modelDescription.xml`, the value-reference dispatch of `fmi2Get/Set*`, the C API's by-name
+//! access and the documentation.
+//!
+//! The table lists variable *families* ([`FAMILIES`]): a scalar, or one variable per link
+//! (`theta[1]` … `theta[N]`) or per joint (`M0[1]` … `M0[N−1]`), indices 1-based with link 1 and
+//! joint 1 at the clamp. For a structure size `N`, [`Table`] lays the families out in order and
+//! gives every variable its value reference: its 0-based position in that order, one space shared
+//! by all types. Nothing per variable is stored, so a table for 60 000 links costs nothing.
+
+use crate::model::params::Params;
+use std::fmt;
+
+/// FMI base type of a variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum VarType {
+    /// `fmi2Real` (C `double`).
+    Real,
+    /// `fmi2Integer` (C `int`).
+    Integer,
+    /// `fmi2Boolean` (C `int`, 0 or 1).
+    Boolean,
+}
+
+/// FMI 2.0 causality.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Causality {
+    /// The independent variable, time.
+    Independent,
+    /// Set by the user before initialisation.
+    Parameter,
+    /// Computed from parameters during initialisation.
+    CalculatedParameter,
+    /// Set by the master every communication step.
+    Input,
+    /// Computed by the FMU.
+    Output,
+}
+
+/// FMI 2.0 variability.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Variability {
+    /// Never changes.
+    Constant,
+    /// Fixed after initialisation.
+    Fixed,
+    /// Changes continuously in time.
+    Continuous,
+}
+
+/// FMI 2.0 `initial` attribute; `None` where the standard forbids it (inputs, independent).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Initial {
+    /// The start value is the value.
+    Exact,
+    /// Computed during initialisation.
+    Calculated,
+}
+
+/// How many variables a family has for `N` links.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Shape {
+    /// One variable.
+    Scalar,
+    /// One per link, `[1]` … `[N]`.
+    PerLink,
+    /// One per joint, `[1]` … `[N − 1]`.
+    PerJoint,
+}
+
+impl Shape {
+    /// Number of variables for `n` links.
+    pub fn count(self, n: usize) -> usize {
+        match self {
+            Shape::Scalar => 1,
+            Shape::PerLink => n,
+            Shape::PerJoint => n - 1,
+        }
+    }
+}
+
+/// Physical unit of a Real variable, with its FMI `BaseUnit` exponents and display unit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Unit {
+    /// Time, s.
+    Second,
+    /// Length, m.
+    Metre,
+    /// Velocity, m/s.
+    MetrePerSecond,
+    /// Acceleration, m/s2.
+    MetrePerSecond2,
+    /// Mass, kg.
+    Kilogram,
+    /// Rotational inertia, kg.m2.
+    KilogramMetre2,
+    /// Force, N.
+    Newton,
+    /// Torque, N.m.
+    NewtonMetre,
+    /// Angle, rad (displayed in deg).
+    Radian,
+    /// Angular velocity, rad/s (displayed in deg/s).
+    RadianPerSecond,
+    /// Inverse angle, 1/rad.
+    PerRadian,
+    /// Translational stiffness, N/m.
+    NewtonPerMetre,
+    /// Rotational stiffness, N.m/rad.
+    NewtonMetrePerRadian,
+    /// Translational damping, N.s/m.
+    NewtonSecondPerMetre,
+    /// Rotational damping, N.m.s/rad.
+    NewtonMetreSecondPerRadian,
+    /// Energy, J.
+    Joule,
+    /// Dimensionless ratio, 1.
+    One,
+}
+
+impl Unit {
+    /// Every unit, in the order of `UnitDefinitions`.
+    pub const ALL: [Unit; 17] = [
+        Unit::Second,
+        Unit::Metre,
+        Unit::MetrePerSecond,
+        Unit::MetrePerSecond2,
+        Unit::Kilogram,
+        Unit::KilogramMetre2,
+        Unit::Newton,
+        Unit::NewtonMetre,
+        Unit::Radian,
+        Unit::RadianPerSecond,
+        Unit::PerRadian,
+        Unit::NewtonPerMetre,
+        Unit::NewtonMetrePerRadian,
+        Unit::NewtonSecondPerMetre,
+        Unit::NewtonMetreSecondPerRadian,
+        Unit::Joule,
+        Unit::One,
+    ];
+
+    /// The FMI unit name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Unit::Second => "s",
+            Unit::Metre => "m",
+            Unit::MetrePerSecond => "m/s",
+            Unit::MetrePerSecond2 => "m/s2",
+            Unit::Kilogram => "kg",
+            Unit::KilogramMetre2 => "kg.m2",
+            Unit::Newton => "N",
+            Unit::NewtonMetre => "N.m",
+            Unit::Radian => "rad",
+            Unit::RadianPerSecond => "rad/s",
+            Unit::PerRadian => "1/rad",
+            Unit::NewtonPerMetre => "N/m",
+            Unit::NewtonMetrePerRadian => "N.m/rad",
+            Unit::NewtonSecondPerMetre => "N.s/m",
+            Unit::NewtonMetreSecondPerRadian => "N.m.s/rad",
+            Unit::Joule => "J",
+            Unit::One => "1",
+        }
+    }
+
+    /// SI base-unit exponents `(kg, m, s, rad)` of the FMI `BaseUnit` element.
+    pub fn exponents(self) -> (i32, i32, i32, i32) {
+        match self {
+            Unit::Second => (0, 0, 1, 0),
+            Unit::Metre => (0, 1, 0, 0),
+            Unit::MetrePerSecond => (0, 1, -1, 0),
+            Unit::MetrePerSecond2 => (0, 1, -2, 0),
+            Unit::Kilogram => (1, 0, 0, 0),
+            Unit::KilogramMetre2 => (1, 2, 0, 0),
+            Unit::Newton => (1, 1, -2, 0),
+            Unit::NewtonMetre | Unit::Joule => (1, 2, -2, 0),
+            Unit::Radian => (0, 0, 0, 1),
+            Unit::RadianPerSecond => (0, 0, -1, 1),
+            Unit::PerRadian => (0, 0, 0, -1),
+            Unit::NewtonPerMetre => (1, 0, -2, 0),
+            Unit::NewtonMetrePerRadian => (1, 2, -2, -1),
+            Unit::NewtonSecondPerMetre => (1, 0, -1, 0),
+            Unit::NewtonMetreSecondPerRadian => (1, 2, -1, -1),
+            Unit::One => (0, 0, 0, 0),
+        }
+    }
+
+    /// Display unit `(name, factor)` with `display = factor × value`, if any.
+    pub fn display(self) -> Option<(&'static str, f64)> {
+        let deg = 180.0 / std::f64::consts::PI;
+        match self {
+            Unit::Radian => Some(("deg", deg)),
+            Unit::RadianPerSecond => Some(("deg/s", deg)),
+            Unit::Metre => Some(("mm", 1000.0)),
+            _ => None,
+        }
+    }
+
+    /// Name of the `TypeDefinitions` entry (`SimpleType`) for this unit, and its quantity.
+    pub fn declared_type(self) -> (&'static str, &'static str) {
+        match self {
+            Unit::Second => ("Time", "Time"),
+            Unit::Metre => ("Length", "Length"),
+            Unit::MetrePerSecond => ("Velocity", "Velocity"),
+            Unit::MetrePerSecond2 => ("Acceleration", "Acceleration"),
+            Unit::Kilogram => ("Mass", "Mass"),
+            Unit::KilogramMetre2 => ("Inertia", "MomentOfInertia"),
+            Unit::Newton => ("Force", "Force"),
+            Unit::NewtonMetre => ("Torque", "Torque"),
+            Unit::Radian => ("Angle", "Angle"),
+            Unit::RadianPerSecond => ("AngularVelocity", "AngularVelocity"),
+            Unit::PerRadian => ("InverseAngle", "InverseAngle"),
+            Unit::NewtonPerMetre => ("TranslationalStiffness", "TranslationalSpringConstant"),
+            Unit::NewtonMetrePerRadian => ("RotationalStiffness", "RotationalSpringConstant"),
+            Unit::NewtonSecondPerMetre => ("TranslationalDamping", "TranslationalDampingConstant"),
+            Unit::NewtonMetreSecondPerRadian => ("RotationalDamping", "RotationalDampingConstant"),
+            Unit::Joule => ("Energy", "Energy"),
+            Unit::One => ("Ratio", "Ratio"),
+        }
+    }
+}
+
+/// Which quantity a family is. The accessors in [`crate::instance`] match on it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[allow(missing_docs)] // each variant is documented by its family's description in FAMILIES
+pub enum Var {
+    Time,
+    N,
+    L,
+    M,
+    J,
+    C0,
+    G,
+    KGndL,
+    KGndR,
+    K,
+    M0,
+    F,
+    HInt,
+    InitStatic,
+    Impactor,
+    MD,
+    KD,
+    CD,
+    DropHeight,
+    LD,
+    YLStart,
+    Theta1Start,
+    AlphaStart,
+    HStable,
+    TYieldDown,
+    TYieldUp,
+    TR,
+    MR,
+    YL,
+    Theta,
+    Alpha,
+    Y,
+    YExact,
+    MJoint,
+    YTip,
+    VTip,
+    ATip,
+    ThetaTip,
+    OmegaTip,
+    FD,
+    ECable,
+    YM,
+    VM,
+    EpsN,
+    EpsRel,
+    EKin,
+    EPot,
+    EDiss,
+    WExt,
+    EJoint,
+    EGround,
+    EGrav,
+    EImpactor,
+    EBalance,
+}
+
+/// One family of variables: everything the model description says about them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Family {
+    /// Which quantity.
+    pub var: Var,
+    /// Base name; indexed families are named `name[i]`.
+    pub name: &'static str,
+    /// Scalar, per link or per joint.
+    pub shape: Shape,
+    /// FMI type.
+    pub ty: VarType,
+    /// FMI causality.
+    pub causality: Causality,
+    /// FMI variability.
+    pub variability: Variability,
+    /// FMI initial attribute, if the standard allows one.
+    pub initial: Option<Initial>,
+    /// Unit of a Real variable.
+    pub unit: Option<Unit>,
+    /// Description; `{i}` stands for the index of an indexed variable. States every sign
+    /// convention that applies.
+    pub description: &'static str,
+}
+
+impl Family {
+    /// Whether the FMI `start` attribute is written (initial exact, inputs, constants).
+    pub fn has_start(&self) -> bool {
+        matches!(self.initial, Some(Initial::Exact))
+            || matches!(self.causality, Causality::Input)
+            || matches!(self.variability, Variability::Constant)
+    }
+}
+
+macro_rules! family {
+    ($var:ident, $name:literal, $shape:ident, $ty:ident, $caus:ident, $vari:ident, $init:expr, $unit:expr, $desc:literal) => {
+        Family {
+            var: Var::$var,
+            name: $name,
+            shape: Shape::$shape,
+            ty: VarType::$ty,
+            causality: Causality::$caus,
+            variability: Variability::$vari,
+            initial: $init,
+            unit: $unit,
+            description: $desc,
+        }
+    };
+}
+
+const EX: Option<Initial> = Some(Initial::Exact);
+const CALC: Option<Initial> = Some(Initial::Calculated);
+
+/// The table. Order fixes the value references; append new families at the end of their group
+/// only when a new FMU version is acceptable (the GUID changes with the table anyway).
+pub static FAMILIES: &[Family] = &[
+    family!(Time, "time", Scalar, Real, Independent, Continuous, None, Some(Unit::Second),
+        "Simulation time"),
+    family!(N, "N", Scalar, Integer, Parameter, Constant, None, None,
+        "Number of links N of the beam (N - 1 preloaded joints); fixed when the FMU is packaged"),
+    // ---- parameters (fixed, set before initialisation) ----
+    family!(L, "l", Scalar, Real, Parameter, Fixed, EX, Some(Unit::Metre),
+        "Length l of every link (Table 1)"),
+    family!(M, "m", Scalar, Real, Parameter, Fixed, EX, Some(Unit::Kilogram),
+        "Mass m of every link (Table 1)"),
+    family!(J, "J", Scalar, Real, Parameter, Fixed, EX, Some(Unit::KilogramMetre2),
+        "Rotational inertia J of every link about its barycenter (Table 1)"),
+    family!(C0, "c0", Scalar, Real, Parameter, Fixed, EX, Some(Unit::NewtonMetreSecondPerRadian),
+        "Viscous damping c0 of every joint, torque -c0*der(alpha) (Table 1)"),
+    family!(G, "g", Scalar, Real, Parameter, Fixed, EX, Some(Unit::MetrePerSecond2),
+        "Gravity g acting in -y on every barycenter (bending plane vertical); 0 switches it off"),
+    family!(KGndL, "k_gnd_l", Scalar, Real, Parameter, Fixed, EX, Some(Unit::NewtonPerMetre),
+        "Ground spring on the left-end height y_l (Eq. 15)"),
+    family!(KGndR, "k_gnd_r", Scalar, Real, Parameter, Fixed, EX, Some(Unit::NewtonMetrePerRadian),
+        "Ground spring on the first link's angle theta[1] (Eq. 15)"),
+    family!(K, "k", PerJoint, Real, Parameter, Fixed, EX, Some(Unit::NewtonMetrePerRadian),
+        "Linear stiffness k of joint {i} past its preload (Eq. 1; joint 1 at the clamp)"),
+    family!(M0, "M0", PerJoint, Real, Parameter, Fixed, EX, Some(Unit::NewtonMetre),
+        "Preload torque M0 of joint {i}: M = (2 M0/pi) atan(f alpha) + k alpha (Eq. 1 corrected; joint 1 at the clamp, Table 1 numbers joints from the tip)"),
+    family!(F, "f", PerJoint, Real, Parameter, Fixed, EX, Some(Unit::PerRadian),
+        "Approximation factor f of joint {i}'s atan law (Eq. 1), f = tan(pi (1 - eps_rel)/2)/alpha_ref; default eps_rel = 1 % at alpha_ref = 0.01 rad"),
+    family!(HInt, "h_int", Scalar, Real, Parameter, Fixed, EX, Some(Unit::Second),
+        "Largest RK4 substep; a communication step is split into ceil(H/h_int) equal substeps. Refused above the stability limit h_stable"),
+    family!(InitStatic, "init_static", Scalar, Boolean, Parameter, Fixed, EX, None,
+        "Start at the static equilibrium under gravity and the start values of T_r, M_r (true), or at the start coordinates *_start at rest (false)"),
+    family!(Impactor, "impactor", Scalar, Boolean, Parameter, Fixed, EX, None,
+        "Switch on the built-in impactor: drop mass m_d released from rest at t = 0 on a pull-only cable (k_d, c_d) hanging from the tip; its force F_d adds to T_r"),
+    family!(MD, "m_d", Scalar, Real, Parameter, Fixed, EX, Some(Unit::Kilogram),
+        "Impactor drop mass m_d (Table 1)"),
+    family!(KD, "k_d", Scalar, Real, Parameter, Fixed, EX, Some(Unit::NewtonPerMetre),
+        "Impactor cable stiffness k_d (Table 1)"),
+    family!(CD, "c_d", Scalar, Real, Parameter, Fixed, EX, Some(Unit::NewtonSecondPerMetre),
+        "Impactor cable damping c_d (Table 1); F_d = max(0, k_d e + c_d der(e)) while the elongation e > 0"),
+    family!(DropHeight, "drop_height", Scalar, Real, Parameter, Fixed, EX, Some(Unit::Metre),
+        "Slack of the impactor cable at release: the mass falls this far before the cable goes taut (default g 0.225^2/2: taut at t = 0.225 s)"),
+    family!(LD, "L_d", Scalar, Real, Parameter, Fixed, EX, Some(Unit::Metre),
+        "Rest length of the impactor cable; places the drop mass (y_m), does not change the dynamics"),
+    family!(YLStart, "y_l_start", Scalar, Real, Parameter, Fixed, EX, Some(Unit::Metre),
+        "Start height of the left end y_l, used when init_static = false"),
+    family!(Theta1Start, "theta_1_start", Scalar, Real, Parameter, Fixed, EX, Some(Unit::Radian),
+        "Start angle of link 1 (counter-clockwise positive), used when init_static = false"),
+    family!(AlphaStart, "alpha_start", PerJoint, Real, Parameter, Fixed, EX, Some(Unit::Radian),
+        "Start angle of joint {i} (counter-clockwise positive), used when init_static = false"),
+    // ---- calculated parameters ----
+    family!(HStable, "h_stable", Scalar, Real, CalculatedParameter, Fixed, CALC, Some(Unit::Second),
+        "RK4 stability limit of the stiffest mode (joints at alpha = 0, stiffness 2 M0 f/pi + k); h_int must not exceed it"),
+    family!(TYieldDown, "T_yield_down", PerJoint, Real, CalculatedParameter, Fixed, CALC, Some(Unit::Newton),
+        "Downward tip load T_r > 0 at which joint {i} reaches its preload, |bending moment| = M0 (gravity included, M_r = 0)"),
+    family!(TYieldUp, "T_yield_up", PerJoint, Real, CalculatedParameter, Fixed, CALC, Some(Unit::Newton),
+        "Upward tip load (T_r < 0) at which joint {i} reaches its preload (gravity included, M_r = 0)"),
+    // ---- inputs ----
+    family!(TR, "T_r", Scalar, Real, Input, Continuous, None, Some(Unit::Newton),
+        "External force at the tip; positive pushes the tip DOWN (-y), potential +T_r*y_tip (paper Eq. 4); held over each step"),
+    family!(MR, "M_r", Scalar, Real, Input, Continuous, None, Some(Unit::NewtonMetre),
+        "External torque at the tip; positive turns the last link CLOCKWISE, potential +M_r*theta_tip (paper Eq. 4); held over each step"),
+    // ---- outputs ----
+    family!(YL, "y_l", Scalar, Real, Output, Continuous, CALC, Some(Unit::Metre),
+        "Height of the left (grounded) end, +y up"),
+    family!(Theta, "theta", PerLink, Real, Output, Continuous, CALC, Some(Unit::Radian),
+        "Absolute angle of link {i}, counter-clockwise positive (Eq. 9)"),
+    family!(Alpha, "alpha", PerJoint, Real, Output, Continuous, CALC, Some(Unit::Radian),
+        "Angle of joint {i}, theta[i+1] - theta[i], counter-clockwise positive"),
+    family!(Y, "y", PerLink, Real, Output, Continuous, CALC, Some(Unit::Metre),
+        "Height of the barycenter of link {i} (small-angle kinematics, Eq. 6), +y up"),
+    family!(YExact, "y_exact", PerLink, Real, Output, Continuous, CALC, Some(Unit::Metre),
+        "Height of the barycenter of link {i} with exact trigonometry (Section 3.2), +y up"),
+    family!(MJoint, "M", PerJoint, Real, Output, Continuous, CALC, Some(Unit::NewtonMetre),
+        "Elastic torque of joint {i}, M(alpha) of Eq. 1 (damping excluded), same sign as alpha"),
+    family!(YTip, "y_tip", Scalar, Real, Output, Continuous, CALC, Some(Unit::Metre),
+        "Height of the free tip P_N+1, +y up"),
+    family!(VTip, "v_tip", Scalar, Real, Output, Continuous, CALC, Some(Unit::MetrePerSecond),
+        "Vertical velocity of the tip, +y up"),
+    family!(ATip, "a_tip", Scalar, Real, Output, Continuous, CALC, Some(Unit::MetrePerSecond2),
+        "Vertical acceleration of the tip under the current inputs, +y up (direct feedthrough of T_r, M_r)"),
+    family!(ThetaTip, "theta_tip", Scalar, Real, Output, Continuous, CALC, Some(Unit::Radian),
+        "Angle of the last link at the tip, counter-clockwise positive"),
+    family!(OmegaTip, "omega_tip", Scalar, Real, Output, Continuous, CALC, Some(Unit::RadianPerSecond),
+        "Angular velocity of the last link, counter-clockwise positive"),
+    family!(FD, "F_d", Scalar, Real, Output, Continuous, CALC, Some(Unit::Newton),
+        "Impactor cable force (>= 0), pulling the tip down; 0 while slack or without the impactor"),
+    family!(ECable, "e_d", Scalar, Real, Output, Continuous, CALC, Some(Unit::Metre),
+        "Impactor cable elongation y_tip - y_m - L_d; the cable is slack while e_d <= 0"),
+    family!(YM, "y_m", Scalar, Real, Output, Continuous, CALC, Some(Unit::Metre),
+        "Height of the impactor's drop mass, +y up (constant without the impactor)"),
+    family!(VM, "v_m", Scalar, Real, Output, Continuous, CALC, Some(Unit::MetrePerSecond),
+        "Vertical velocity of the drop mass, +y up"),
+    family!(EpsN, "eps_n", Scalar, Real, Output, Continuous, CALC, Some(Unit::Metre),
+        "Small-angle error of the last barycenter's height, eps_n (Section 3.2)"),
+    family!(EpsRel, "eps_rel", Scalar, Real, Output, Continuous, CALC, Some(Unit::One),
+        "Relative small-angle error eps_n,rel of the last barycenter (Section 3.2; the paper reports about 1.5 % at most)"),
+    family!(EKin, "E_kin", Scalar, Real, Output, Continuous, CALC, Some(Unit::Joule),
+        "Kinetic energy of the links (and of the drop mass with the impactor)"),
+    family!(EPot, "E_pot", Scalar, Real, Output, Continuous, CALC, Some(Unit::Joule),
+        "Potential energy: joints + ground springs + gravity + impactor (E_joint + E_ground + E_grav + E_imp)"),
+    family!(EDiss, "E_diss", Scalar, Real, Output, Continuous, CALC, Some(Unit::Joule),
+        "Energy dissipated so far by the joint and cable damping"),
+    family!(WExt, "W_ext", Scalar, Real, Output, Continuous, CALC, Some(Unit::Joule),
+        "Work done on the beam so far by the inputs T_r and M_r"),
+    family!(EJoint, "E_joint", Scalar, Real, Output, Continuous, CALC, Some(Unit::Joule),
+        "Elastic energy stored in the preloaded joints"),
+    family!(EGround, "E_ground", Scalar, Real, Output, Continuous, CALC, Some(Unit::Joule),
+        "Elastic energy stored in the two ground springs"),
+    family!(EGrav, "E_grav", Scalar, Real, Output, Continuous, CALC, Some(Unit::Joule),
+        "Gravitational energy of the links, m g sum(y), zero at y = 0"),
+    family!(EImpactor, "E_imp", Scalar, Real, Output, Continuous, CALC, Some(Unit::Joule),
+        "Impactor energy: cable elastic energy plus the drop mass's gravitational energy"),
+    family!(EBalance, "E_balance", Scalar, Real, Output, Continuous, CALC, Some(Unit::Joule),
+        "Energy balance E_kin + E_pot + E_diss - W_ext: constant in time up to integration error"),
+];
+
+/// One variable of a laid-out table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variable {
+    /// Its family.
+    pub family: &'static Family,
+    /// 1-based index for indexed families, 0 for scalars.
+    pub index: usize,
+    /// Value reference.
+    pub vr: u32,
+}
+
+impl Variable {
+    /// Full name, e.g. `M0[2]` or `T_r`.
+    pub fn name(&self) -> String {
+        match self.family.shape {
+            Shape::Scalar => self.family.name.to_string(),
+            _ => format!("{}[{}]", self.family.name, self.index),
+        }
+    }
+    /// Description with the index filled in.
+    pub fn description(&self) -> String {
+        self.family
+            .description
+            .replace("{i}", &self.index.to_string())
+    }
+    /// The 0-based element index into the family's vector (0 for scalars).
+    pub fn element(&self) -> usize {
+        self.index.saturating_sub(1)
+    }
+}
+
+/// The variable table laid out for `N` links: value references and by-name lookup.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Table {
+    n: usize,
+    offsets: Vec<u32>,
+    len: u32,
+}
+
+/// Why a variable could not be found.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum LookupError {
+    /// No variable has this value reference.
+    UnknownVr(u32),
+    /// No variable has this name.
+    UnknownName(String),
+}
+
+impl fmt::Display for LookupError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LookupError::UnknownVr(vr) => write!(f, "unknown value reference {vr}"),
+            LookupError::UnknownName(name) => write!(f, "unknown variable name '{name}'"),
+        }
+    }
+}
+
+impl std::error::Error for LookupError {}
+
+impl Table {
+    /// The table for `n ≥ 2` links.
+    pub fn new(n: usize) -> Table {
+        assert!(n >= 2, "a table needs N >= 2");
+        let mut offsets = Vec::with_capacity(FAMILIES.len());
+        let mut next = 0u64;
+        for fam in FAMILIES {
+            offsets.push(u32::try_from(next).expect("value references fit in u32"));
+            next += fam.shape.count(n) as u64;
+        }
+        Table {
+            n,
+            offsets,
+            len: u32::try_from(next).expect("value references fit in u32"),
+        }
+    }
+
+    /// Number of links `N`.
+    pub fn links(&self) -> usize {
+        self.n
+    }
+
+    /// Number of variables.
+    pub fn len(&self) -> usize {
+        self.len as usize
+    }
+
+    /// Whether the table is empty (never: it always holds `time` and `N`).
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The variable with value reference `vr`.
+    pub fn by_vr(&self, vr: u32) -> Result<Variable, LookupError> {
+        if vr >= self.len {
+            return Err(LookupError::UnknownVr(vr));
+        }
+        // the last family whose offset is ≤ vr
+        let f = self.offsets.partition_point(|&o| o <= vr) - 1;
+        let family = &FAMILIES[f];
+        let index = match family.shape {
+            Shape::Scalar => 0,
+            _ => (vr - self.offsets[f]) as usize + 1,
+        };
+        Ok(Variable { family, index, vr })
+    }
+
+    /// The variable named `name` (e.g. `M0[2]`, `T_r`).
+    pub fn by_name(&self, name: &str) -> Result<Variable, LookupError> {
+        let unknown = || LookupError::UnknownName(name.to_string());
+        let (base, index) = match name.find('[') {
+            Some(open) => {
+                let inner = name[open + 1..].strip_suffix(']').ok_or_else(unknown)?;
+                // structured naming: a plain unsigned integer, no sign, no leading zeros
+                if inner.is_empty()
+                    || !inner.bytes().all(|b| b.is_ascii_digit())
+                    || (inner.len() > 1 && inner.starts_with('0'))
+                {
+                    return Err(unknown());
+                }
+                let i: usize = inner.parse().map_err(|_| unknown())?;
+                (&name[..open], i)
+            }
+            None => (name, 0),
+        };
+        let f = FAMILIES
+            .iter()
+            .position(|fam| fam.name == base)
+            .ok_or_else(unknown)?;
+        let family = &FAMILIES[f];
+        let count = family.shape.count(self.n);
+        let offset = match (family.shape, index) {
+            (Shape::Scalar, 0) => 0,
+            (Shape::Scalar, _) => return Err(unknown()),
+            (_, i) if i >= 1 && i <= count => (i - 1) as u32,
+            _ => return Err(unknown()),
+        };
+        Ok(Variable {
+            family,
+            index,
+            vr: self.offsets[f] + offset,
+        })
+    }
+
+    /// The first value reference of family `var`.
+    pub fn vr_of(&self, var: Var, index: usize) -> u32 {
+        let f = FAMILIES
+            .iter()
+            .position(|fam| fam.var == var)
+            .expect("every Var has a family");
+        self.offsets[f] + index.saturating_sub(1) as u32
+    }
+
+    /// Every variable, in value-reference order (the order of `ModelVariables`).
+    pub fn iter(&self) -> impl Iterator<Item = Variable> + '_ {
+        (0..self.len).map(|vr| self.by_vr(vr).expect("vr in range"))
+    }
+}
+
+/// The start value of a variable as the model description states it, from the defaults for the
+/// table's `N` (parameters) or zero (inputs); `None` where no start is written.
+pub fn start_value(v: &Variable, defaults: &Params) -> Option<f64> {
+    if !v.family.has_start() {
+        return None;
+    }
+    let i = v.element();
+    let p = defaults;
+    Some(match v.family.var {
+        Var::N => p.n as f64,
+        Var::L => p.l,
+        Var::M => p.m,
+        Var::J => p.j,
+        Var::C0 => p.c0,
+        Var::G => p.g,
+        Var::KGndL => p.k_gnd_l,
+        Var::KGndR => p.k_gnd_r,
+        Var::K => p.k[i],
+        Var::M0 => p.m0[i],
+        Var::F => p.f[i],
+        Var::HInt => p.h_int,
+        Var::InitStatic => f64::from(u8::from(p.init_static)),
+        Var::Impactor => f64::from(u8::from(p.impactor)),
+        Var::MD => p.m_d,
+        Var::KD => p.k_d,
+        Var::CD => p.c_d,
+        Var::DropHeight => p.drop_height,
+        Var::LD => p.l_d,
+        Var::YLStart => p.q_start[0],
+        Var::Theta1Start => p.q_start[1],
+        Var::AlphaStart => p.q_start[2 + i],
+        Var::TR | Var::MR => 0.0,
+        _ => return None,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_and_vrs_round_trip() {
+        for n in [2, 6, 50] {
+            let t = Table::new(n);
+            let mut seen = std::collections::HashSet::new();
+            for v in t.iter() {
+                let name = v.name();
+                assert!(seen.insert(name.clone()), "duplicate {name}");
+                assert_eq!(t.by_name(&name).unwrap().vr, v.vr);
+            }
+            assert_eq!(seen.len(), t.len());
+        }
+    }
+
+    #[test]
+    fn bad_names_and_vrs_are_refused() {
+        let t = Table::new(6);
+        for bad in [
+            "", "M0", "M0[0]", "M0[6]", "M0[01]", "M0[-1]", "M0[1", "T_r[1]", "nope",
+        ] {
+            assert!(t.by_name(bad).is_err(), "{bad}");
+        }
+        assert!(t.by_vr(t.len() as u32).is_err());
+        assert_eq!(t.by_name("theta[6]").unwrap().family.var, Var::Theta);
+    }
+
+    #[test]
+    fn every_var_has_exactly_one_family() {
+        let t = Table::new(3);
+        for fam in FAMILIES {
+            assert_eq!(
+                FAMILIES.iter().filter(|f| f.var == fam.var).count(),
+                1,
+                "{}",
+                fam.name
+            );
+            let v = t.by_vr(t.vr_of(fam.var, 1)).unwrap();
+            assert_eq!(v.family.var, fam.var);
+        }
+    }
+
+    #[test]
+    fn huge_tables_cost_nothing() {
+        let t = Table::new(60_000);
+        assert!(t.len() > 6 * 60_000);
+        let v = t.by_name("alpha[59999]").unwrap();
+        assert_eq!(t.by_vr(v.vr).unwrap().name(), "alpha[59999]");
+    }
+}
