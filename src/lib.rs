@@ -10,12 +10,20 @@
 //! - [`integrate`]: RK4 and the [`integrate::Simulation`] that owns a beam's state and time.
 //! - [`variables`]: the one table of variables (names, value references, units, descriptions).
 //! - [`instance`]: a beam behind that table, read and written by variable.
+//! - [`description`]: the generated `modelDescription.xml` and its GUID.
+//! - [`fmi`]: the FMI 2.0 Co-Simulation C ABI, state machine and FMU state.
+//! - [`capi`]: the native C API.
+//! - [`package`]: the `.fmu` archive.
 
 #![warn(missing_docs)]
 
+pub mod capi;
+pub mod description;
+pub mod fmi;
 pub mod instance;
 pub mod integrate;
 pub mod model;
+pub mod package;
 pub mod variables;
 
 pub use integrate::Simulation;

@@ -1,0 +1,1 @@
+//! Packaging: writes the `.fmu` archive (model description, binary, documentation, resources).
