@@ -1,0 +1,882 @@
+//! The 34 exported FMI 2.0 common and Co-Simulation functions, with the exact C signatures of
+//! `fmi2FunctionTypes.h`.
+//!
+//! Every function that takes an instance has the same shape, [`with_component`]: a NULL or
+//! foreign instance is refused, the body runs inside `catch_unwind` (a panic becomes `fmi2Fatal`
+//! with a logged message), the call is checked against the state machine
+//! ([`super::machine`]), pointer arguments are checked for NULL, then a safe method of
+//! [`Component`] runs and its `Result` is mapped to an `fmi2Status` with the reason logged. Any
+//! `fmi2Error` leaves the instance in the Error state; `fmi2Fatal` in the Fatal state.
+
+#![allow(non_snake_case, non_upper_case_globals)]
+// the C names of the FMI headers
+// Every exported function is `unsafe extern "C"` and takes raw pointers by the FMI contract:
+// the importer guarantees they are valid for the stated lengths; each is checked for NULL here.
+#![allow(clippy::missing_safety_doc)]
+
+use super::component::{CallResult, Component, Outcome, COMPONENT_MAGIC};
+use super::log::{Category, Logger, LOG_CATEGORIES};
+use super::machine::{self as m, FmiState, Func};
+use super::state::{self, Snapshot, SNAPSHOT_MAGIC};
+use super::types::*;
+use crate::variables::VarType;
+use std::ffi::CStr;
+use std::os::raw::c_char;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::ptr;
+
+/// The text of a panic payload.
+fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic payload".to_string()
+    }
+}
+
+/// The instance behind `c`, if `c` is non-NULL and tagged as one.
+unsafe fn component<'a>(c: fmi2Component) -> Option<&'a mut Component> {
+    let p = c as *mut Component;
+    // SAFETY: `c` came from `fmi2Instantiate` (a boxed `Component`) unless the importer broke
+    // the contract; the tag catches an FMU state or a freed instance passed by mistake.
+    match p.as_mut() {
+        Some(comp) if comp.magic == COMPONENT_MAGIC => Some(comp),
+        _ => None,
+    }
+}
+
+/// The shape of every entry point that takes an instance (see the module doc). `args` builds
+/// the `logCalls` text only when call logging is on.
+pub unsafe fn with_component(
+    c: fmi2Component,
+    f: Func,
+    args: impl FnOnce() -> String,
+    body: impl FnOnce(&mut Component) -> CallResult,
+) -> fmi2Status {
+    let Some(comp) = component(c) else {
+        return fmi2Error;
+    };
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        comp.log.call(|| format!("{}({})", f.name, args()));
+        if !f.allows(comp.state) {
+            return Err(format!("illegal call in state {}", comp.state.name()));
+        }
+        body(comp)
+    }));
+    match result {
+        Ok(Ok(Outcome::Ok)) => fmi2OK,
+        Ok(Ok(Outcome::Warning(msg))) => {
+            comp.log.status(fmi2Warning, &format!("{}: {msg}", f.name));
+            fmi2Warning
+        }
+        Ok(Ok(Outcome::Discard(msg))) => {
+            comp.log.status(fmi2Discard, &format!("{}: {msg}", f.name));
+            fmi2Discard
+        }
+        Ok(Err(msg)) => {
+            if comp.state != FmiState::Fatal {
+                comp.state = FmiState::Error;
+            }
+            comp.log.status(fmi2Error, &format!("{}: {msg}", f.name));
+            fmi2Error
+        }
+        Err(payload) => {
+            comp.state = FmiState::Fatal;
+            let msg = format!(
+                "{}: internal error, the instance is unusable (only fmi2FreeInstance): {}",
+                f.name,
+                panic_text(payload.as_ref())
+            );
+            comp.log.status(fmi2Fatal, &msg);
+            fmi2Fatal
+        }
+    }
+}
+
+/// `n` elements at `p`, which may be NULL only when `n = 0`.
+unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
+    if n == 0 {
+        Ok(&[])
+    } else if p.is_null() {
+        Err(format!("{what} is NULL but its length is {n}"))
+    } else {
+        // SAFETY: the importer provides `n` valid elements at `p` (FMI contract).
+        Ok(std::slice::from_raw_parts(p, n))
+    }
+}
+
+/// `n` writable elements at `p`, which may be NULL only when `n = 0`.
+unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> CallResult<&'a mut [T]> {
+    if n == 0 {
+        Ok(&mut [])
+    } else if p.is_null() {
+        Err(format!("{what} is NULL but its length is {n}"))
+    } else {
+        // SAFETY: as for `slice`, writable.
+        Ok(std::slice::from_raw_parts_mut(p, n))
+    }
+}
+
+/// The writable target of an out-pointer.
+unsafe fn out<'a, T>(p: *mut T, what: &str) -> CallResult<&'a mut T> {
+    p.as_mut().ok_or_else(|| format!("{what} is NULL"))
+}
+
+/// A C string argument, or `None` for NULL (invalid UTF-8 replaced).
+unsafe fn opt_str(p: fmi2String) -> Option<String> {
+    if p.is_null() {
+        None
+    } else {
+        // SAFETY: a non-NULL `fmi2String` is NUL-terminated (FMI contract).
+        Some(CStr::from_ptr(p).to_string_lossy().into_owned())
+    }
+}
+
+/// The snapshot behind an `fmi2FMUstate`, if tagged as one.
+unsafe fn snapshot<'a>(s: fmi2FMUstate) -> CallResult<&'a mut Snapshot> {
+    match (s as *mut Snapshot).as_mut() {
+        Some(snap) if snap.magic == SNAPSHOT_MAGIC => Ok(snap),
+        Some(_) => Err("FMUstate is not an FMU state of this FMU (or was freed)".into()),
+        None => Err("FMUstate is NULL".into()),
+    }
+}
+
+/// Stores `snap` in `*target`: overwrites the state there if any, else allocates one.
+unsafe fn store(target: *mut fmi2FMUstate, snap: Snapshot) -> CallResult {
+    let target = out(target, "FMUstate")?;
+    if target.is_null() {
+        *target = Box::into_raw(Box::new(snap)) as fmi2FMUstate;
+    } else {
+        *snapshot(*target)? = snap;
+    }
+    Ok(Outcome::Ok)
+}
+
+/// Shared message of the functions this FMU does not provide.
+fn unsupported(what: &str) -> CallResult {
+    Err(format!("not supported: {what}"))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Inquire platform and version
+
+/// `fmi2GetTypesPlatform`: `"default"`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    fmi2TypesPlatform.as_ptr() as *const c_char
+}
+
+/// `fmi2GetVersion`: `"2.0"`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetVersion() -> *const c_char {
+    fmi2Version.as_ptr() as *const c_char
+}
+
+/// `fmi2SetDebugLogging`: switches call logging and selects categories (all when none are
+/// given); unknown categories give a warning and are ignored.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    loggingOn: fmi2Boolean,
+    nCategories: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::SET_DEBUG_LOGGING,
+        || format!("loggingOn = {loggingOn}, nCategories = {nCategories}"),
+        |comp| {
+            let names = slice(categories, nCategories, "categories")?
+                .iter()
+                .map(|&p| opt_str(p).ok_or("a category is NULL"))
+                .collect::<Result<Vec<String>, _>>()?;
+            let unknown = comp.log.set_debug_logging(loggingOn != fmi2False, &names);
+            if unknown.is_empty() {
+                Ok(Outcome::Ok)
+            } else {
+                let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
+                Ok(Outcome::Warning(format!(
+                    "unknown log categories ignored: {}; this FMU has {}",
+                    unknown.join(", "),
+                    known.join(", ")
+                )))
+            }
+        },
+    )
+}
+
+// ---------------------------------------------------------------------------------------------
+// Creation and destruction
+
+/// `fmi2Instantiate`: a new instance, or NULL with the reason logged through the caller's
+/// logger (category `logStatusError`). See [`Component::instantiate`].
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instanceName: fmi2String,
+    fmuType: fmi2Type,
+    fmuGUID: fmi2String,
+    fmuResourceLocation: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    visible: fmi2Boolean,
+    loggingOn: fmi2Boolean,
+) -> fmi2Component {
+    let r = catch_unwind(|| {
+        // SAFETY: a non-NULL `functions` points at a valid struct for the duration of the call;
+        // it is copied by value and the pointer is not kept.
+        let callbacks = functions.as_ref().copied();
+        let name = opt_str(instanceName);
+        let guid = opt_str(fmuGUID);
+        let location = opt_str(fmuResourceLocation);
+        let log = Logger::new(
+            callbacks,
+            name.as_deref().unwrap_or("sstruct"),
+            loggingOn != fmi2False,
+        );
+        log.call(|| {
+            format!(
+                "fmi2Instantiate(instanceName = {name:?}, fmuType = {fmuType}, fmuGUID = {guid:?}, \
+                 fmuResourceLocation = {location:?}, visible = {visible}, loggingOn = {loggingOn})"
+            )
+        });
+        let result = if callbacks.is_none() {
+            Err("functions (the callback struct) is NULL".to_string())
+        } else {
+            Component::instantiate(
+                name.as_deref(),
+                fmuType == fmi2CoSimulation,
+                guid.as_deref(),
+                location.as_deref(),
+                log.clone(),
+            )
+        };
+        match result {
+            Ok(comp) => Box::into_raw(Box::new(comp)) as fmi2Component,
+            Err(msg) => {
+                log.log(
+                    fmi2Error,
+                    Category::Error,
+                    &format!("fmi2Instantiate: {msg}; no instance was created"),
+                );
+                ptr::null_mut()
+            }
+        }
+    });
+    r.unwrap_or(ptr::null_mut())
+}
+
+/// `fmi2FreeInstance`: destroys the instance, in any state; NULL is ignored.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    let Some(comp) = component(c) else { return };
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        comp.log.call(|| "fmi2FreeInstance()".to_string());
+        comp.magic = 0;
+        // SAFETY: `c` is the box made by `fmi2Instantiate`; it is not used after this.
+        drop(Box::from_raw(c as *mut Component));
+    }));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Initialisation, termination, reset
+
+/// `fmi2SetupExperiment`: stores tolerance, start and (optional) stop time.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    toleranceDefined: fmi2Boolean,
+    tolerance: fmi2Real,
+    startTime: fmi2Real,
+    stopTimeDefined: fmi2Boolean,
+    stopTime: fmi2Real,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::SETUP_EXPERIMENT,
+        || {
+            format!(
+                "toleranceDefined = {toleranceDefined}, tolerance = {tolerance}, startTime = \
+                 {startTime}, stopTimeDefined = {stopTimeDefined}, stopTime = {stopTime}"
+            )
+        },
+        |comp| {
+            comp.setup_experiment(
+                (toleranceDefined != fmi2False).then_some(tolerance),
+                startTime,
+                (stopTimeDefined != fmi2False).then_some(stopTime),
+            )
+        },
+    )
+}
+
+/// `fmi2EnterInitializationMode`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    with_component(c, m::ENTER_INITIALIZATION_MODE, String::new, |comp| {
+        comp.enter_initialization_mode()
+    })
+}
+
+/// `fmi2ExitInitializationMode`: validates the parameters and computes the initial state.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    with_component(c, m::EXIT_INITIALIZATION_MODE, String::new, |comp| {
+        comp.exit_initialization_mode()
+    })
+}
+
+/// `fmi2Terminate`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    with_component(c, m::TERMINATE, String::new, |comp| comp.terminate())
+}
+
+/// `fmi2Reset`: the instance becomes exactly as after `fmi2Instantiate`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    with_component(c, m::RESET, String::new, |comp| comp.reset())
+}
+
+// ---------------------------------------------------------------------------------------------
+// Getting and setting variable values
+
+/// `fmi2GetReal`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::GET_REAL,
+        || format!("nvr = {nvr}"),
+        |comp| {
+            let vrs = slice(vr, nvr, "vr")?;
+            let values = slice_mut(value, nvr, "value")?;
+            comp.get(vrs, VarType::Real, |k, x| values[k] = x)
+        },
+    )
+}
+
+/// `fmi2GetInteger`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::GET_INTEGER,
+        || format!("nvr = {nvr}"),
+        |comp| {
+            let vrs = slice(vr, nvr, "vr")?;
+            let values = slice_mut(value, nvr, "value")?;
+            // the only Integer is N ≤ MAX_FMU_LINKS, exactly representable
+            comp.get(vrs, VarType::Integer, |k, x| values[k] = x as fmi2Integer)
+        },
+    )
+}
+
+/// `fmi2GetBoolean`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::GET_BOOLEAN,
+        || format!("nvr = {nvr}"),
+        |comp| {
+            let vrs = slice(vr, nvr, "vr")?;
+            let values = slice_mut(value, nvr, "value")?;
+            comp.get(vrs, VarType::Boolean, |k, x| {
+                values[k] = if x != 0.0 { fmi2True } else { fmi2False }
+            })
+        },
+    )
+}
+
+/// Refuses every value reference of a String access: this FMU has no String variables.
+fn no_strings(comp: &Component, vrs: &[fmi2ValueReference]) -> CallResult {
+    match vrs.first() {
+        None => Ok(Outcome::Ok),
+        Some(&vr) => match comp.inst.table().by_vr(vr) {
+            Ok(v) => Err(format!(
+                "variable {} (vr {vr}) is {:?}, not String (this FMU has no String variables)",
+                v.name(),
+                v.family.ty
+            )),
+            Err(e) => Err(format!("{e} (this FMU has no String variables)")),
+        },
+    }
+}
+
+/// `fmi2GetString`: there are no String variables; only `nvr = 0` succeeds.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::GET_STRING,
+        || format!("nvr = {nvr}"),
+        |comp| {
+            let vrs = slice(vr, nvr, "vr")?;
+            slice_mut(value, nvr, "value")?;
+            no_strings(comp, vrs)
+        },
+    )
+}
+
+/// `fmi2SetReal`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::SET_REAL,
+        || format!("nvr = {nvr}"),
+        |comp| {
+            let vrs = slice(vr, nvr, "vr")?;
+            let values = slice(value, nvr, "value")?;
+            comp.set(vrs, VarType::Real, |k| values[k])
+        },
+    )
+}
+
+/// `fmi2SetInteger`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::SET_INTEGER,
+        || format!("nvr = {nvr}"),
+        |comp| {
+            let vrs = slice(vr, nvr, "vr")?;
+            let values = slice(value, nvr, "value")?;
+            comp.set(vrs, VarType::Integer, |k| f64::from(values[k]))
+        },
+    )
+}
+
+/// `fmi2SetBoolean`: any non-zero value is true.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::SET_BOOLEAN,
+        || format!("nvr = {nvr}"),
+        |comp| {
+            let vrs = slice(vr, nvr, "vr")?;
+            let values = slice(value, nvr, "value")?;
+            comp.set(vrs, VarType::Boolean, |k| {
+                if values[k] != fmi2False {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
+        },
+    )
+}
+
+/// `fmi2SetString`: there are no String variables; only `nvr = 0` succeeds.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::SET_STRING,
+        || format!("nvr = {nvr}"),
+        |comp| {
+            let vrs = slice(vr, nvr, "vr")?;
+            slice(value, nvr, "value")?;
+            no_strings(comp, vrs)
+        },
+    )
+}
+
+// ---------------------------------------------------------------------------------------------
+// FMU state
+
+/// `fmi2GetFMUstate`: a copy of the instance's state in `*FMUstate` (a new one if NULL, else
+/// the given one overwritten).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    with_component(c, m::GET_FMU_STATE, String::new, |comp| {
+        store(FMUstate, comp.snapshot())
+    })
+}
+
+/// `fmi2SetFMUstate`: restores a state taken from this FMU, FMI state included.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+    with_component(c, m::SET_FMU_STATE, String::new, |comp| {
+        let snap = snapshot(FMUstate)?;
+        comp.restore(snap)?;
+        Ok(Outcome::Ok)
+    })
+}
+
+/// `fmi2FreeFMUstate`: frees `*FMUstate` and sets it to NULL (NULL is ignored).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    with_component(c, m::FREE_FMU_STATE, String::new, |_| {
+        let Some(target) = FMUstate.as_mut() else {
+            return Ok(Outcome::Ok);
+        };
+        if target.is_null() {
+            return Ok(Outcome::Ok);
+        }
+        let snap = snapshot(*target)?;
+        snap.magic = 0;
+        // SAFETY: a tagged snapshot was made by `store` with `Box::into_raw`.
+        drop(Box::from_raw(*target as *mut Snapshot));
+        *target = ptr::null_mut();
+        Ok(Outcome::Ok)
+    })
+}
+
+/// `fmi2SerializedFMUstateSize`: the size (bytes) of the serialized state.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    with_component(c, m::SERIALIZED_FMU_STATE_SIZE, String::new, |comp| {
+        let bytes = state::serialize(snapshot(FMUstate)?, &comp.guid)?;
+        *out(size, "size")? = bytes.len();
+        Ok(Outcome::Ok)
+    })
+}
+
+/// `fmi2SerializeFMUstate`: writes the state into `serializedState` (at least the size given
+/// by `fmi2SerializedFMUstateSize`; the rest is zeroed).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::SERIALIZE_FMU_STATE,
+        || format!("size = {size}"),
+        |comp| {
+            let bytes = state::serialize(snapshot(FMUstate)?, &comp.guid)?;
+            if size < bytes.len() {
+                return Err(format!(
+                "size = {size} bytes is too small, the state needs {} (fmi2SerializedFMUstateSize)",
+                bytes.len()
+            ));
+            }
+            let dst = slice_mut(serializedState as *mut u8, size, "serializedState")?;
+            dst[..bytes.len()].copy_from_slice(&bytes);
+            dst[bytes.len()..].fill(0);
+            Ok(Outcome::Ok)
+        },
+    )
+}
+
+/// `fmi2DeSerializeFMUstate`: rebuilds a state from bytes written by `fmi2SerializeFMUstate`,
+/// possibly in another process; corrupt or foreign bytes are refused with the reason.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    serializedState: *const fmi2Byte,
+    size: usize,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::DESERIALIZE_FMU_STATE,
+        || format!("size = {size}"),
+        |comp| {
+            let bytes = slice(serializedState as *const u8, size, "serializedState")?;
+            let snap = state::deserialize(bytes, comp.n, &comp.guid)
+                .map_err(|e| format!("cannot deserialize the FMU state: {e}"))?;
+            store(FMUstate, snap)
+        },
+    )
+}
+
+// ---------------------------------------------------------------------------------------------
+// Derivatives: not provided
+
+/// `fmi2GetDirectionalDerivative`: not provided (`providesDirectionalDerivative = false`).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+    c: fmi2Component,
+    vUnknown_ref: *const fmi2ValueReference,
+    nUnknown: usize,
+    vKnown_ref: *const fmi2ValueReference,
+    nKnown: usize,
+    dvKnown: *const fmi2Real,
+    dvUnknown: *mut fmi2Real,
+) -> fmi2Status {
+    let _ = (vUnknown_ref, vKnown_ref, dvKnown, dvUnknown);
+    with_component(
+        c,
+        m::GET_DIRECTIONAL_DERIVATIVE,
+        || format!("nUnknown = {nUnknown}, nKnown = {nKnown}"),
+        |_| {
+            unsupported(
+                "directional derivatives are not provided (providesDirectionalDerivative = false)",
+            )
+        },
+    )
+}
+
+/// `fmi2SetRealInputDerivatives`: not provided (`canInterpolateInputs = false`).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    let _ = (vr, order, value);
+    with_component(
+        c,
+        m::SET_REAL_INPUT_DERIVATIVES,
+        || format!("nvr = {nvr}"),
+        |_| unsupported("inputs are held constant over a step (canInterpolateInputs = false)"),
+    )
+}
+
+/// `fmi2GetRealOutputDerivatives`: not provided (`maxOutputDerivativeOrder = 0`).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    let _ = (vr, order, value);
+    with_component(
+        c,
+        m::GET_REAL_OUTPUT_DERIVATIVES,
+        || format!("nvr = {nvr}"),
+        |_| unsupported("output derivatives are not provided (maxOutputDerivativeOrder = 0)"),
+    )
+}
+
+// ---------------------------------------------------------------------------------------------
+// Stepping
+
+/// `fmi2DoStep`: advances from `currentCommunicationPoint` by `communicationStepSize` (s). See
+/// [`Component::do_step`].
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    currentCommunicationPoint: fmi2Real,
+    communicationStepSize: fmi2Real,
+    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::DO_STEP,
+        || {
+            format!(
+                "currentCommunicationPoint = {currentCommunicationPoint}, communicationStepSize = \
+                 {communicationStepSize}, noSetFMUStatePriorToCurrentPoint = \
+                 {noSetFMUStatePriorToCurrentPoint}"
+            )
+        },
+        |comp| comp.do_step(currentCommunicationPoint, communicationStepSize),
+    )
+}
+
+/// `fmi2CancelStep`: there is never a pending step to cancel.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    with_component(c, m::CANCEL_STEP, String::new, |_| {
+        unsupported(
+            "fmi2DoStep is synchronous and never returns fmi2Pending, so no step can be cancelled",
+        )
+    })
+}
+
+const NO_ASYNC: &str = "fmi2DoStep is synchronous and never returns fmi2Pending";
+
+/// `fmi2GetStatus`: no status kind applies (no asynchronous steps).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Status,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::GET_STATUS,
+        || format!("s = {s}"),
+        |_| {
+            out(value, "value")?;
+            match s {
+                fmi2DoStepStatus => unsupported(&format!("fmi2DoStepStatus: {NO_ASYNC}")),
+                _ => Err(format!("status kind {s} is not answered by fmi2GetStatus")),
+            }
+        },
+    )
+}
+
+/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` (s).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::GET_REAL_STATUS,
+        || format!("s = {s}"),
+        |comp| {
+            let value = out(value, "value")?;
+            match s {
+            fmi2LastSuccessfulTime => {
+                *value = comp.last_successful_time;
+                Ok(Outcome::Ok)
+            }
+            _ => Err(format!(
+                "status kind {s} is not a Real status (only fmi2LastSuccessfulTime = {fmi2LastSuccessfulTime})"
+            )),
+        }
+        },
+    )
+}
+
+/// `fmi2GetIntegerStatus`: FMI 2.0 defines no Integer status.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::GET_INTEGER_STATUS,
+        || format!("s = {s}"),
+        |_| {
+            out(value, "value")?;
+            unsupported(&format!(
+                "status kind {s}: FMI 2.0 defines no Integer status"
+            ))
+        },
+    )
+}
+
+/// `fmi2GetBooleanStatus`: `fmi2Terminated` (always false: the FMU never asks to stop).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::GET_BOOLEAN_STATUS,
+        || format!("s = {s}"),
+        |_| {
+            let value = out(value, "value")?;
+            match s {
+                fmi2Terminated => {
+                    *value = fmi2False;
+                    Ok(Outcome::Ok)
+                }
+                _ => Err(format!(
+                "status kind {s} is not a Boolean status (only fmi2Terminated = {fmi2Terminated})"
+            )),
+            }
+        },
+    )
+}
+
+/// `fmi2GetStringStatus`: `fmi2PendingStatus` never applies (no asynchronous steps).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::GET_STRING_STATUS,
+        || format!("s = {s}"),
+        |_| {
+            out(value, "value")?;
+            match s {
+                fmi2PendingStatus => unsupported(&format!("fmi2PendingStatus: {NO_ASYNC}")),
+                _ => Err(format!("status kind {s} is not a String status")),
+            }
+        },
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::description;
+
+    fn component() -> Box<Component> {
+        let log = Logger::new(None, "t", false);
+        let comp = Component::instantiate(Some("t"), true, Some(&description::guid(6)), None, log);
+        Box::new(comp.expect("instantiate"))
+    }
+
+    #[test]
+    fn a_panic_becomes_fatal_and_only_freeing_remains() {
+        let c = Box::into_raw(component()) as fmi2Component;
+        unsafe {
+            let st = with_component(c, m::RESET, String::new, |_| panic!("boom"));
+            assert_eq!(st, fmi2Fatal);
+            assert_eq!((*(c as *mut Component)).state, FmiState::Fatal);
+            // everything but freeing is now refused, and the state stays Fatal
+            assert_eq!(fmi2Reset(c), fmi2Error);
+            assert_eq!(fmi2EnterInitializationMode(c), fmi2Error);
+            assert_eq!((*(c as *mut Component)).state, FmiState::Fatal);
+            let mut s: fmi2FMUstate = ptr::null_mut();
+            assert_eq!(fmi2FreeFMUstate(c, &mut s), fmi2OK);
+            fmi2FreeInstance(c);
+        }
+    }
+}

@@ -1,0 +1,267 @@
+//! Messages to the importer's logger: categories, filtering, formatting.
+//!
+//! Every message is formatted in Rust, capped at [`MAX_MESSAGE_BYTES`], and handed to the
+//! importer's C-variadic logger as its `message` with every `%` doubled and no trailing
+//! arguments. A logger that runs `vsnprintf(message, args)` (FMPy's native proxy, fmusim) prints
+//! the text unchanged; one that prints `message` raw (a ctypes logger, which cannot see variadic
+//! arguments: FMPy #75) still shows the text, not a `%s` placeholder. The original
+//! `componentEnvironment` and `instanceName` are passed back on every call.
+//!
+//! Which messages are sent: a message that explains a returned status (warning, discard, error,
+//! fatal) always; a `logCalls` message only with debug logging on and `logCalls` (or `logAll`)
+//! enabled, or no category list given.
+
+use super::types::{
+    fmi2CallbackFunctions, fmi2Discard, fmi2Error, fmi2Fatal, fmi2OK, fmi2Status, fmi2Warning,
+};
+use std::ffi::{CStr, CString};
+
+/// The log categories declared in `modelDescription.xml` (`LogCategories`), name and
+/// description, in the order [`Category`] numbers them. The packager writes them from here.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logStatusWarning",
+        "Warnings: the call succeeded but something needs attention (e.g. an unknown log category)",
+    ),
+    (
+        "logStatusDiscard",
+        "Steps refused with fmi2Discard: a non-finite input or a diverging state, with the last good time",
+    ),
+    (
+        "logStatusError",
+        "Errors: illegal call order, invalid value, bad GUID or resources; the instance enters the Error state",
+    ),
+    (
+        "logStatusFatal",
+        "Fatal errors: an internal failure caught at the C boundary; only fmi2FreeInstance remains allowed",
+    ),
+    ("logCalls", "Every call of an fmi2 function with its main arguments (debug logging)"),
+    ("logAll", "Every category above"),
+];
+
+/// Longest message text (bytes, before `%` is doubled) sent to the logger; longer ones are cut
+/// at a character boundary. Doubled, it stays under the 2048-byte buffer of FMPy's proxy.
+pub const MAX_MESSAGE_BYTES: usize = 1000;
+
+/// A log category, indexing [`LOG_CATEGORIES`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Category {
+    /// `logStatusWarning`.
+    Warning = 0,
+    /// `logStatusDiscard`.
+    Discard = 1,
+    /// `logStatusError`.
+    Error = 2,
+    /// `logStatusFatal`.
+    Fatal = 3,
+    /// `logCalls`.
+    Calls = 4,
+    /// `logAll`.
+    All = 5,
+}
+
+impl Category {
+    /// Every category, in [`LOG_CATEGORIES`] order.
+    pub const ALL: [Category; 6] = [
+        Category::Warning,
+        Category::Discard,
+        Category::Error,
+        Category::Fatal,
+        Category::Calls,
+        Category::All,
+    ];
+
+    /// The category's name as declared in the model description.
+    pub fn name(self) -> &'static str {
+        LOG_CATEGORIES[self as usize].0
+    }
+
+    /// The name as a C string, for the logger.
+    fn c_name(self) -> &'static CStr {
+        match self {
+            Category::Warning => c"logStatusWarning",
+            Category::Discard => c"logStatusDiscard",
+            Category::Error => c"logStatusError",
+            Category::Fatal => c"logStatusFatal",
+            Category::Calls => c"logCalls",
+            Category::All => c"logAll",
+        }
+    }
+
+    /// The category reporting a returned `status` (`logCalls` for OK).
+    #[allow(non_upper_case_globals)] // the C names of the FMI headers
+    pub fn of_status(status: fmi2Status) -> Category {
+        match status {
+            fmi2Warning => Category::Warning,
+            fmi2Discard => Category::Discard,
+            fmi2Error => Category::Error,
+            fmi2Fatal => Category::Fatal,
+            _ => Category::Calls,
+        }
+    }
+
+    /// The category named `name`, if any.
+    pub fn from_name(name: &str) -> Option<Category> {
+        Category::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+/// The instance's copy of the importer's logger, its instance name and the debug-logging
+/// settings.
+#[derive(Clone, Debug)]
+pub struct Logger {
+    callbacks: Option<fmi2CallbackFunctions>,
+    instance_name: CString,
+    debug: bool,
+    /// Bit `c` set: category `c` enabled (meaningful only with `debug`).
+    enabled: u32,
+}
+
+impl Logger {
+    /// A logger over a copy of `callbacks` (`None` or a NULL logger: log nowhere), for the
+    /// instance `instance_name`, with debug logging `debug` and every category enabled.
+    pub fn new(callbacks: Option<fmi2CallbackFunctions>, instance_name: &str, debug: bool) -> Self {
+        Logger {
+            callbacks,
+            instance_name: c_string(instance_name),
+            debug,
+            enabled: all_categories(),
+        }
+    }
+
+    /// The instance name.
+    pub fn instance_name(&self) -> &CStr {
+        &self.instance_name
+    }
+
+    /// Whether debug logging is on.
+    pub fn debug(&self) -> bool {
+        self.debug
+    }
+
+    /// `fmi2SetDebugLogging`: switches debug logging and enables `categories` (all when
+    /// empty). Returns the names that are not categories of this FMU (they are ignored).
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Vec<String> {
+        self.debug = on;
+        if categories.is_empty() {
+            self.enabled = all_categories();
+            return Vec::new();
+        }
+        let mut unknown = Vec::new();
+        self.enabled = 0;
+        for name in categories {
+            match Category::from_name(name) {
+                Some(Category::All) => self.enabled = all_categories(),
+                Some(c) => self.enabled |= 1 << c as u32,
+                None => unknown.push(name.clone()),
+            }
+        }
+        unknown
+    }
+
+    /// Whether a message of category `c` would be sent (see the module doc).
+    pub fn wants(&self, c: Category) -> bool {
+        match c {
+            Category::Calls | Category::All => self.debug && self.enabled & (1 << c as u32) != 0,
+            _ => true,
+        }
+    }
+
+    /// Sends `message` with `status` in the category of that status ([`Category::of_status`]).
+    pub fn status(&self, status: fmi2Status, message: &str) {
+        self.log(status, Category::of_status(status), message);
+    }
+
+    /// Sends a `logCalls` message, built only when it would be sent.
+    pub fn call(&self, message: impl FnOnce() -> String) {
+        if self.wants(Category::Calls) {
+            self.log(fmi2OK, Category::Calls, &message());
+        }
+    }
+
+    /// Sends `message` if category `c` is wanted and a logger was given.
+    pub fn log(&self, status: fmi2Status, c: Category, message: &str) {
+        if !self.wants(c) {
+            return;
+        }
+        let Some(cb) = self.callbacks else { return };
+        let Some(logger) = cb.logger else { return };
+        let text = printf_safe(message);
+        // SAFETY: the importer promised a valid logger for the instance's lifetime; every
+        // pointer passed is a NUL-terminated string that outlives the call, and the format has
+        // no conversion left (every `%` is doubled), so no variadic argument is read.
+        unsafe {
+            logger(
+                cb.componentEnvironment,
+                self.instance_name.as_ptr(),
+                status,
+                c.c_name().as_ptr(),
+                text.as_ptr(),
+            );
+        }
+    }
+}
+
+fn all_categories() -> u32 {
+    (1 << Category::ALL.len()) - 1
+}
+
+/// `s` as a C string, interior NULs replaced by `?`.
+fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', "?")).unwrap_or_default()
+}
+
+/// `message` cut to [`MAX_MESSAGE_BYTES`] at a character boundary, NULs replaced, every `%`
+/// doubled: a printf format that prints exactly the (cut) text.
+pub fn printf_safe(message: &str) -> CString {
+    let mut cut = message.len().min(MAX_MESSAGE_BYTES);
+    while !message.is_char_boundary(cut) {
+        cut -= 1;
+    }
+    let mut text = message[..cut].replace('\0', "?");
+    if cut < message.len() {
+        text.push_str(" [...]");
+    }
+    c_string(&text.replace('%', "%%"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn c_names_match_the_declared_table() {
+        assert_eq!(Category::ALL.len(), LOG_CATEGORIES.len());
+        for c in Category::ALL {
+            assert_eq!(c.c_name().to_str().unwrap(), c.name());
+            assert_eq!(Category::from_name(c.name()), Some(c));
+        }
+    }
+
+    #[test]
+    fn messages_are_capped_and_percent_safe() {
+        let s = printf_safe("100% of 5%s\0x");
+        assert_eq!(s.to_str().unwrap(), "100%% of 5%%s?x");
+        let long = "é".repeat(MAX_MESSAGE_BYTES); // 2 bytes each: the cut falls mid-character
+        let s = printf_safe(&long);
+        let t = s.to_str().unwrap();
+        assert!(
+            t.len() <= MAX_MESSAGE_BYTES + 6 && t.ends_with(" [...]"),
+            "{}",
+            t.len()
+        );
+    }
+
+    #[test]
+    fn call_logging_follows_the_debug_switch_and_categories() {
+        let mut l = Logger::new(None, "x", false);
+        assert!(!l.wants(Category::Calls) && l.wants(Category::Error));
+        assert!(l.set_debug_logging(true, &[]).is_empty());
+        assert!(l.wants(Category::Calls));
+        let unknown = l.set_debug_logging(true, &["logStatusError".into(), "bogus".into()]);
+        assert_eq!(unknown, vec!["bogus".to_string()]);
+        assert!(!l.wants(Category::Calls) && l.wants(Category::Error));
+        l.set_debug_logging(true, &["logAll".into()]);
+        assert!(l.wants(Category::Calls));
+    }
+}

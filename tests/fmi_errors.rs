@@ -1,0 +1,489 @@
+//! What goes wrong, through the exported functions: illegal call order (sticky Error), NaN and
+//! diverging inputs (Discard), invalid parameters, bad instantiation arguments, NULL pointers,
+//! unsupported functions. Every failure returns the documented status with a logged reason.
+
+mod fmi_support;
+
+use fmi_support::{Fmu, Importer, Resources};
+use sstruct::description;
+use sstruct::fmi::functions::*;
+use sstruct::fmi::types::*;
+use std::ptr;
+
+#[test]
+fn illegal_call_order_is_an_error_and_sticky() {
+    let fmu = Fmu::new(6);
+    assert_eq!(fmu.step(0.0, 1e-3), fmi2Error);
+    let e = fmu.last();
+    assert_eq!(e.message, "fmi2DoStep: illegal call in state Instantiated");
+    assert_eq!(
+        (e.status, e.category.as_str(), e.name.as_str()),
+        (fmi2Error, "logStatusError", "beam")
+    );
+    // sticky: what was legal before is now refused
+    unsafe { assert_eq!(fmi2EnterInitializationMode(fmu.c), fmi2Error) };
+    assert_eq!(
+        fmu.last().message,
+        "fmi2EnterInitializationMode: illegal call in state Error"
+    );
+    assert_eq!(fmu.set_real("T_r", 1.0), fmi2Error);
+    // still allowed: get, status, reset
+    assert_eq!(fmu.get_real("y_tip").0, fmi2OK);
+    let mut t = f64::NAN;
+    unsafe {
+        assert_eq!(
+            fmi2GetRealStatus(fmu.c, fmi2LastSuccessfulTime, &mut t),
+            fmi2OK
+        )
+    };
+    unsafe { assert_eq!(fmi2Reset(fmu.c), fmi2OK) };
+    fmu.init(0.0, None);
+    assert_eq!(fmu.step(0.0, 1e-3), fmi2OK);
+}
+
+#[test]
+fn every_state_refuses_what_the_standard_forbids() {
+    let fmu = Fmu::new(2);
+    // Instantiated: no get, no exit, no terminate
+    assert_eq!(fmu.get_real("y_tip").0, fmi2Error);
+    assert_eq!(
+        fmu.last().message,
+        "fmi2GetReal: illegal call in state Instantiated"
+    );
+    let fmu = Fmu::new(2);
+    unsafe { assert_eq!(fmi2Terminate(fmu.c), fmi2Error) };
+    // InitializationMode: no second setup, no step
+    let fmu = Fmu::new(2);
+    unsafe {
+        assert_eq!(fmi2EnterInitializationMode(fmu.c), fmi2OK);
+        assert_eq!(fmi2SetupExperiment(fmu.c, 0, 0.0, 0.0, 0, 0.0), fmi2Error);
+    }
+    assert_eq!(
+        fmu.last().message,
+        "fmi2SetupExperiment: illegal call in state InitializationMode"
+    );
+    // Terminated: no step
+    let fmu = Fmu::new(2);
+    fmu.init(0.0, None);
+    unsafe { assert_eq!(fmi2Terminate(fmu.c), fmi2OK) };
+    assert_eq!(fmu.step(0.0, 1e-3), fmi2Error);
+    assert_eq!(
+        fmu.last().message,
+        "fmi2DoStep: illegal call in state Terminated"
+    );
+}
+
+#[test]
+fn nan_input_is_discarded_with_the_last_successful_time() {
+    let fmu = Fmu::new(6);
+    fmu.init(0.0, None);
+    assert_eq!(fmu.step(0.0, 0.01), fmi2OK);
+    let before = fmu.all_reals();
+    assert_eq!(fmu.set_real("T_r", f64::NAN), fmi2OK); // inputs are accepted, checked by the step
+    assert_eq!(fmu.step(0.01, 0.01), fmi2Discard);
+    let e = fmu.last();
+    assert_eq!(
+        (e.status, e.category.as_str()),
+        (fmi2Discard, "logStatusDiscard")
+    );
+    assert!(
+        e.message.contains("input T_r = NaN is not finite"),
+        "{}",
+        e.message
+    );
+    let (mut t, mut term) = (f64::NAN, fmi2True);
+    unsafe {
+        assert_eq!(
+            fmi2GetRealStatus(fmu.c, fmi2LastSuccessfulTime, &mut t),
+            fmi2OK
+        );
+        assert_eq!(
+            fmi2GetBooleanStatus(fmu.c, fmi2Terminated, &mut term),
+            fmi2OK
+        );
+    }
+    assert_eq!((t, term), (0.01, fmi2False));
+    // outputs are those of the last good time; T_r reads back as set
+    let (t_r, a_tip) = (fmu.vr("T_r"), fmu.vr("a_tip"));
+    assert!(fmu.get_real("T_r").1.is_nan());
+    let reals = fmu
+        .table
+        .iter()
+        .filter(|v| v.family.ty == sstruct::variables::VarType::Real);
+    for (v, b) in reals.zip(&before) {
+        if v.vr != t_r && v.vr != a_tip {
+            let (st, a) = fmu.get_real(&v.name());
+            assert_eq!((st, a.to_bits()), (fmi2OK, b.to_bits()), "{}", v.name());
+        }
+    }
+    // StepFailed: no further step
+    assert_eq!(fmu.step(0.01, 0.01), fmi2Error);
+    assert_eq!(
+        fmu.last().message,
+        "fmi2DoStep: illegal call in state StepFailed"
+    );
+    // the tip acceleration, a direct feedthrough of T_r, would be NaN: refused, not published
+    unsafe { fmi2Reset(fmu.c) };
+    fmu.init(0.0, None);
+    assert_eq!(fmu.set_real("T_r", f64::NAN), fmi2OK);
+    assert_eq!(fmu.get_real("a_tip").0, fmi2Error);
+    assert!(
+        fmu.last().message.contains("a_tip = NaN is not finite"),
+        "{}",
+        fmu.last().message
+    );
+}
+
+#[test]
+fn diverging_state_is_discarded_and_rolled_back() {
+    let fmu = Fmu::new(6);
+    fmu.init(0.0, None);
+    assert_eq!(fmu.step(0.0, 0.01), fmi2OK);
+    let y = fmu.real("y_tip");
+    // 1 MN at the tip of a 0.6 m beam of 0.6 kg: the links swing past pi/2 within the step
+    assert_eq!(fmu.set_real("T_r", 1e6), fmi2OK);
+    assert_eq!(fmu.step(0.01, 0.05), fmi2Discard);
+    assert!(
+        fmu.last().message.contains("diverged") || fmu.last().message.contains("non-finite"),
+        "{}",
+        fmu.last().message
+    );
+    let mut t = f64::NAN;
+    unsafe {
+        assert_eq!(
+            fmi2GetRealStatus(fmu.c, fmi2LastSuccessfulTime, &mut t),
+            fmi2OK
+        )
+    };
+    assert_eq!(t, 0.01);
+    assert_eq!(fmu.real("y_tip"), y);
+    unsafe { assert_eq!(fmi2Terminate(fmu.c), fmi2OK) };
+}
+
+#[test]
+fn invalid_parameter_is_an_error_naming_it() {
+    let fmu = Fmu::new(6);
+    assert_eq!(fmu.set_real("m", -1.0), fmi2Error);
+    let e = fmu.last();
+    assert!(
+        e.message.starts_with("fmi2SetReal: m = -1"),
+        "{}",
+        e.message
+    );
+    assert_eq!(e.category, "logStatusError");
+    // Error is sticky
+    assert_eq!(fmu.set_real("m", 1.0), fmi2Error);
+    for (name, v) in [("M0[2]", f64::NAN), ("h_int", 0.0), ("c0", -0.1)] {
+        let fmu = Fmu::new(6);
+        assert_eq!(fmu.set_real(name, v), fmi2Error);
+        assert!(fmu.last().message.contains(name), "{}", fmu.last().message);
+    }
+    // h_int above the stability limit is found at initialisation
+    let fmu = Fmu::new(6);
+    assert_eq!(fmu.set_real("h_int", 1.0), fmi2OK);
+    unsafe {
+        assert_eq!(fmi2EnterInitializationMode(fmu.c), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(fmu.c), fmi2Error);
+    }
+    assert!(
+        fmu.last().message.contains("h_int"),
+        "{}",
+        fmu.last().message
+    );
+}
+
+#[test]
+fn setting_rules_per_state_and_type() {
+    let fmu = Fmu::new(6);
+    assert_eq!(fmu.set_real("y_tip", 1.0), fmi2Error);
+    assert!(
+        fmu.last()
+            .message
+            .contains("y_tip is an output and cannot be set in state Instantiated"),
+        "{}",
+        fmu.last().message
+    );
+    let fmu = Fmu::new(6);
+    assert_eq!(fmu.set_real("impactor", 1.0), fmi2Error); // a Boolean through SetReal
+    assert!(
+        fmu.last().message.contains("is Boolean, not Real"),
+        "{}",
+        fmu.last().message
+    );
+    let fmu = Fmu::new(6);
+    let vr = [fmu.vr("N")];
+    unsafe {
+        assert_eq!(
+            fmi2SetInteger(fmu.c, vr.as_ptr(), 1, [7].as_ptr()),
+            fmi2Error
+        )
+    };
+    assert!(
+        fmu.last().message.contains("N is a constant"),
+        "{}",
+        fmu.last().message
+    );
+    let fmu = Fmu::new(6);
+    fmu.init(0.0, None);
+    assert_eq!(fmu.set_real("T_r", 1.0), fmi2OK);
+    assert_eq!(fmu.set_real("l", 0.2), fmi2Error);
+    assert!(
+        fmu.last().message.contains(
+            "l is a fixed parameter and cannot be set in state StepComplete (only inputs can)"
+        ),
+        "{}",
+        fmu.last().message
+    );
+    // Integer N and String access
+    let fmu = Fmu::new(6);
+    fmu.init(0.0, None);
+    let (vr, mut n) = ([fmu.vr("N")], [0]);
+    unsafe {
+        assert_eq!(
+            fmi2GetInteger(fmu.c, vr.as_ptr(), 1, n.as_mut_ptr()),
+            fmi2OK
+        )
+    };
+    assert_eq!(n[0], 6);
+    let mut s = [ptr::null::<fmi2Char>()];
+    unsafe {
+        assert_eq!(
+            fmi2GetString(fmu.c, ptr::null(), 0, ptr::null_mut()),
+            fmi2OK
+        );
+        assert_eq!(
+            fmi2GetString(fmu.c, vr.as_ptr(), 1, s.as_mut_ptr()),
+            fmi2Error
+        );
+    }
+    assert!(fmu.last().message.contains("no String variables"));
+}
+
+#[test]
+fn null_pointers_are_refused_not_dereferenced() {
+    unsafe {
+        assert_eq!(fmi2DoStep(ptr::null_mut(), 0.0, 1e-3, 0), fmi2Error);
+        assert_eq!(fmi2Reset(ptr::null_mut()), fmi2Error);
+        fmi2FreeInstance(ptr::null_mut());
+    }
+    let fmu = Fmu::new(2);
+    fmu.init(0.0, None);
+    let vr = [fmu.vr("y_tip")];
+    unsafe {
+        assert_eq!(
+            fmi2GetReal(fmu.c, vr.as_ptr(), 1, ptr::null_mut()),
+            fmi2Error
+        );
+        assert!(fmu.last().message.contains("value is NULL"));
+        fmi2Reset(fmu.c);
+        assert_eq!(fmi2GetFMUstate(fmu.c, ptr::null_mut()), fmi2Error);
+        fmi2Reset(fmu.c);
+        assert_eq!(fmi2SetFMUstate(fmu.c, ptr::null_mut()), fmi2Error);
+        fmi2Reset(fmu.c);
+        assert_eq!(
+            fmi2GetRealStatus(fmu.c, fmi2LastSuccessfulTime, ptr::null_mut()),
+            fmi2Error
+        );
+        // an FMU state passed as the instance is recognised as foreign
+        fmi2Reset(fmu.c);
+        let mut s: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(fmi2GetFMUstate(fmu.c, &mut s), fmi2OK);
+        assert_eq!(fmi2Terminate(s), fmi2Error);
+        assert_eq!(fmi2FreeFMUstate(fmu.c, &mut s), fmi2OK);
+        assert!(s.is_null());
+    }
+}
+
+#[test]
+fn unsupported_functions_log_why_and_return_error() {
+    let fmu = Fmu::new(2);
+    fmu.init(0.0, None);
+    type Call = Box<dyn Fn(fmi2Component) -> fmi2Status>;
+    let calls: Vec<(&str, Call)> = vec![
+        (
+            "directional derivatives",
+            Box::new(|c| unsafe {
+                fmi2GetDirectionalDerivative(
+                    c,
+                    ptr::null(),
+                    0,
+                    ptr::null(),
+                    0,
+                    ptr::null(),
+                    ptr::null_mut(),
+                )
+            }),
+        ),
+        (
+            "canInterpolateInputs",
+            Box::new(|c| unsafe {
+                fmi2SetRealInputDerivatives(c, ptr::null(), 0, ptr::null(), ptr::null())
+            }),
+        ),
+        (
+            "maxOutputDerivativeOrder",
+            Box::new(|c| unsafe {
+                fmi2GetRealOutputDerivatives(c, ptr::null(), 0, ptr::null(), ptr::null_mut())
+            }),
+        ),
+        (
+            "no step can be cancelled",
+            Box::new(|c| unsafe { fmi2CancelStep(c) }),
+        ),
+        (
+            "fmi2DoStepStatus",
+            Box::new(|c| unsafe {
+                let mut s = 0;
+                fmi2GetStatus(c, fmi2DoStepStatus, &mut s)
+            }),
+        ),
+        (
+            "no Integer status",
+            Box::new(|c| unsafe {
+                let mut s = 0;
+                fmi2GetIntegerStatus(c, fmi2LastSuccessfulTime, &mut s)
+            }),
+        ),
+        (
+            "fmi2PendingStatus",
+            Box::new(|c| unsafe {
+                let mut s = ptr::null();
+                fmi2GetStringStatus(c, fmi2PendingStatus, &mut s)
+            }),
+        ),
+    ];
+    for (why, call) in calls {
+        unsafe { fmi2Reset(fmu.c) };
+        fmu.init(0.0, None);
+        assert_eq!(call(fmu.c), fmi2Error, "{why}");
+        let e = fmu.last();
+        assert!(
+            e.message.contains("not supported") && e.message.contains(why),
+            "{}",
+            e.message
+        );
+    }
+}
+
+fn instantiate_fails(imp: &Importer, name: &str, guid: &str, uri: Option<&str>) -> String {
+    imp.book.clear();
+    let c = imp.instantiate(name, guid, uri, false);
+    assert!(c.is_null());
+    let e = imp.book.last();
+    assert_eq!(
+        (e.status, e.category.as_str()),
+        (fmi2Error, "logStatusError")
+    );
+    e.message
+}
+
+#[test]
+fn bad_instantiation_returns_null_with_a_logged_reason() {
+    let imp = Importer::new(true);
+    let res = Resources::links(6);
+    let uri = res.uri();
+    let m = instantiate_fails(&imp, "beam", "{not-the-guid}", Some(&uri));
+    assert!(
+        m.starts_with("fmi2Instantiate: fmuGUID '{not-the-guid}' does not match"),
+        "{m}"
+    );
+    assert_eq!(imp.book.last().name, "beam");
+    // the GUID of another N
+    let m = instantiate_fails(&imp, "beam", &description::guid(7), Some(&uri));
+    assert!(m.contains("for N = 6 links"), "{m}");
+    let m = instantiate_fails(&imp, "", &description::guid(6), Some(&uri));
+    assert!(m.contains("instanceName is NULL or empty"), "{m}");
+    for (cfg, why) in [
+        ("links = 1", "outside 2..=10000"),
+        ("links = 20000", "outside 2..=10000"),
+        ("links = six", "not a whole number"),
+        ("\u{1}\u{2}garbage", "expected 'links = N'"),
+    ] {
+        let r = Resources::with_config(cfg);
+        let m = instantiate_fails(&imp, "beam", &description::guid(6), Some(&r.uri()));
+        assert!(m.contains(why), "{cfg}: {m}");
+    }
+    let m = instantiate_fails(
+        &imp,
+        "beam",
+        &description::guid(6),
+        Some("file:///no/such/dir"),
+    );
+    assert!(
+        m.contains("cannot open resource file /no/such/dir/sstruct.cfg"),
+        "{m}"
+    );
+    let m = instantiate_fails(
+        &imp,
+        "beam",
+        &description::guid(6),
+        Some("http://example.com/r"),
+    );
+    assert!(m.contains("only file: URIs"), "{m}");
+    // Model Exchange is refused
+    unsafe {
+        let c = fmi2Instantiate(
+            c"beam".as_ptr(),
+            fmi2ModelExchange,
+            c"g".as_ptr(),
+            ptr::null(),
+            &imp.callbacks,
+            0,
+            0,
+        );
+        assert!(c.is_null());
+        assert!(imp.book.last().message.contains("Co-Simulation only"));
+        // NULL callbacks: nothing to log through, but no crash
+        let g = std::ffi::CString::new(description::guid(6)).unwrap();
+        let c = fmi2Instantiate(
+            c"beam".as_ptr(),
+            fmi2CoSimulation,
+            g.as_ptr(),
+            ptr::null(),
+            ptr::null(),
+            0,
+            0,
+        );
+        assert!(c.is_null());
+    }
+}
+
+#[test]
+fn resource_spellings_and_no_resources() {
+    let imp = Importer::new(true);
+    let res = Resources::links(9);
+    let path = res.root.join("resources");
+    let p = path.to_str().unwrap().replace(' ', "%20");
+    for uri in [
+        res.uri(),
+        format!("file:{p}"),
+        format!("file://{p}"),
+        format!("file://localhost{p}"),
+    ] {
+        let c = imp.instantiate("beam", &description::guid(9), Some(&uri), false);
+        assert!(!c.is_null(), "{uri}: {:?}", imp.book.entries());
+        unsafe { fmi2FreeInstance(c) };
+    }
+    // no resource location: N = 6, decided by the GUID
+    for uri in [None, Some("")] {
+        let c = imp.instantiate("beam", &description::guid(6), uri, false);
+        assert!(!c.is_null());
+        unsafe { fmi2FreeInstance(c) };
+    }
+}
+
+#[test]
+fn a_null_logger_still_works() {
+    let imp = Importer::new(false);
+    let res = Resources::links(3);
+    assert!(imp
+        .instantiate("beam", "{bad}", Some(&res.uri()), true)
+        .is_null());
+    let c = imp.instantiate("beam", &description::guid(3), Some(&res.uri()), true);
+    assert!(!c.is_null());
+    unsafe {
+        assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 0), fmi2Error); // logged nowhere
+        assert_eq!(fmi2Reset(c), fmi2OK);
+        fmi2FreeInstance(c);
+    }
+}
