@@ -302,6 +302,9 @@ pub struct Family {
     /// Description; `{i}` stands for the index of an indexed variable. States every sign
     /// convention that applies.
     pub description: &'static str,
+    /// Direct feedthrough: an output whose value at a communication point depends on the inputs
+    /// set at that point, not only on the state (ModelStructure `dependencies` lists the inputs).
+    pub feedthrough: bool,
 }
 
 impl Family {
@@ -315,6 +318,12 @@ impl Family {
 
 macro_rules! family {
     ($var:ident, $name:literal, $shape:ident, $ty:ident, $caus:ident, $vari:ident, $init:expr, $unit:expr, $desc:literal) => {
+        family!($var, $name, $shape, $ty, $caus, $vari, $init, $unit, $desc, false)
+    };
+    ($var:ident, $name:literal, $shape:ident, $ty:ident, $caus:ident, $vari:ident, $init:expr, $unit:expr, $desc:literal, feedthrough) => {
+        family!($var, $name, $shape, $ty, $caus, $vari, $init, $unit, $desc, true)
+    };
+    ($var:ident, $name:literal, $shape:ident, $ty:ident, $caus:ident, $vari:ident, $init:expr, $unit:expr, $desc:literal, $feed:literal) => {
         Family {
             var: Var::$var,
             name: $name,
@@ -325,6 +334,7 @@ macro_rules! family {
             initial: $init,
             unit: $unit,
             description: $desc,
+            feedthrough: $feed,
         }
     };
 }
@@ -337,7 +347,9 @@ const CALC: Option<Initial> = Some(Initial::Calculated);
 pub static FAMILIES: &[Family] = &[
     family!(Time, "time", Scalar, Real, Independent, Continuous, None, Some(Unit::Second),
         "Simulation time"),
-    family!(N, "N", Scalar, Integer, Parameter, Constant, None, None,
+    // A constant must be an output or a local in FMI 2.0 (a constant parameter is illegal);
+    // as an output it is visible to every importer.
+    family!(N, "N", Scalar, Integer, Output, Constant, EX, None,
         "Number of links N of the beam (N - 1 preloaded joints); fixed when the FMU is packaged"),
     // ---- parameters (fixed, set before initialisation) ----
     family!(L, "l", Scalar, Real, Parameter, Fixed, EX, Some(Unit::Metre),
@@ -412,7 +424,7 @@ pub static FAMILIES: &[Family] = &[
     family!(VTip, "v_tip", Scalar, Real, Output, Continuous, CALC, Some(Unit::MetrePerSecond),
         "Vertical velocity of the tip, +y up"),
     family!(ATip, "a_tip", Scalar, Real, Output, Continuous, CALC, Some(Unit::MetrePerSecond2),
-        "Vertical acceleration of the tip under the current inputs, +y up (direct feedthrough of T_r, M_r)"),
+        "Vertical acceleration of the tip under the current inputs, +y up (direct feedthrough of T_r, M_r)", feedthrough),
     family!(ThetaTip, "theta_tip", Scalar, Real, Output, Continuous, CALC, Some(Unit::Radian),
         "Angle of the last link at the tip, counter-clockwise positive"),
     family!(OmegaTip, "omega_tip", Scalar, Real, Output, Continuous, CALC, Some(Unit::RadianPerSecond),
