@@ -1,16 +1,529 @@
 //! The model description of an FMU for `N` links, generated from the variable table, and its
-//! GUID (a hash of the description). Owned by the packaging work; the FMI layer calls [`guid`]
-//! at `fmi2Instantiate` to check that the binary and the XML it was shipped with agree.
+//! GUID (a hash of the description). The FMI layer calls [`guid`] at `fmi2Instantiate` to check
+//! that the binary and the XML it was shipped with agree.
+//!
+//! Everything in the XML comes from [`crate::variables`]: the variables, their units (and so
+//! `UnitDefinitions` and `TypeDefinitions`), their start values and which outputs have direct
+//! feedthrough (and so `ModelStructure`). The output is deterministic: no date, no host name, no
+//! hash-map order, so the same `N` always gives the same bytes and the same GUID.
+
+use crate::model::params::Params;
+use crate::variables::{Causality, Family, Initial, Table, Unit, VarType, Variability, Variable};
+use quick_xml::events::{BytesDecl, Event};
+use quick_xml::Writer;
+use std::collections::BTreeSet;
+use std::fmt;
+use std::io::{self, Write};
 
 /// Largest `N` an FMU can be packaged for (the XML grows as 11 N variables).
 pub const MAX_FMU_LINKS: usize = 10_000;
+
+/// Smallest `N` an FMU can be packaged for (one preloaded joint).
+pub const MIN_FMU_LINKS: usize = 2;
 
 /// File under the FMU's `resources/` that tells the binary its structure size, one line
 /// `links = N`.
 pub const RESOURCE_FILE: &str = "sstruct.cfg";
 
-/// GUID of the FMU for `n` links: a hash of its generated model description.
+/// The FMU's `modelIdentifier`: the binary is `binaries/<platform>/sstruct.so`.
+pub const MODEL_IDENTIFIER: &str = "sstruct";
+
+/// Log categories declared in `LogCategories`, `(name, description)`. The FMI layer logs under
+/// exactly these names.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logStatusError",
+        "Calls that return fmi2Error or fmi2Fatal, with the reason",
+    ),
+    (
+        "logStatusWarning",
+        "Calls that return fmi2Warning or fmi2Discard, with the reason",
+    ),
+    ("logCalls", "Every fmi2 function call with its arguments"),
+    ("logAll", "All of the above"),
+];
+
+/// `DefaultExperiment` `(startTime, stopTime, stepSize)` in s.
+pub const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 1.0, 1e-3);
+
+/// Why an FMU cannot be made for a structure size.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum LinksError {
+    /// Fewer than [`MIN_FMU_LINKS`] links.
+    TooFew(u64),
+    /// More than [`MAX_FMU_LINKS`] links.
+    TooMany(u64),
+}
+
+impl fmt::Display for LinksError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LinksError::TooFew(n) => write!(
+                f,
+                "N = {n} links is too few: the beam needs at least {MIN_FMU_LINKS} links (one joint)"
+            ),
+            LinksError::TooMany(n) => write!(
+                f,
+                "N = {n} links is too many: an FMU is packaged for at most {MAX_FMU_LINKS} links \
+                 (its modelDescription.xml has 11 N variables)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for LinksError {}
+
+/// Checks that an FMU can be made for `n` links, `MIN_FMU_LINKS ≤ n ≤ MAX_FMU_LINKS`, before
+/// anything is allocated for it.
+pub fn check_fmu_links(n: u64) -> Result<usize, LinksError> {
+    if n < MIN_FMU_LINKS as u64 {
+        Err(LinksError::TooFew(n))
+    } else if n > MAX_FMU_LINKS as u64 {
+        Err(LinksError::TooMany(n))
+    } else {
+        Ok(n as usize)
+    }
+}
+
+/// The `modelDescription.xml` of the FMU for `n` links (UTF-8, two-space indent), carrying
+/// `guid(n)`. Panics if `n < 2` (call [`check_fmu_links`] first).
+pub fn model_description(n: usize) -> String {
+    let guid = guid(n);
+    let bytes =
+        write_description(n, Some(&guid), Vec::new()).expect("writing into a Vec cannot fail");
+    String::from_utf8(bytes).expect("quick-xml writes UTF-8 from &str")
+}
+
+/// GUID of the FMU for `n` links: the FNV-1a 128-bit hash of its model description generated
+/// without the `guid` attribute, formatted `{8-4-4-4-12}` in lower-case hex. Streams the XML
+/// into the hasher, so it allocates only per variable, never the whole document. Panics if
+/// `n < 2`.
 pub fn guid(n: usize) -> String {
-    // Placeholder until the generator lands: unique per N, so the FMI layer can be built on it.
-    format!("{{sstruct-{n:08}-0000-0000-000000000000}}")
+    let hasher = write_description(n, None, Fnv1a128::new()).expect("hashing cannot fail");
+    format_guid(hasher.finish())
+}
+
+/// Formats 128 bits as `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`.
+fn format_guid(h: u128) -> String {
+    let x = format!("{h:032x}");
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &x[0..8],
+        &x[8..12],
+        &x[12..16],
+        &x[16..20],
+        &x[20..32]
+    )
+}
+
+/// The 128-bit FNV-1a hash (Fowler–Noll–Vo, IETF draft-eastlake-fnv), as an [`io::Write`] sink
+/// so documents can be hashed while they are written.
+#[derive(Clone, Copy, Debug)]
+pub struct Fnv1a128 {
+    state: u128,
+}
+
+impl Fnv1a128 {
+    /// FNV-128 offset basis.
+    const OFFSET: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
+    /// FNV-128 prime, 2^88 + 2^8 + 0x3b.
+    const PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013b;
+
+    /// A hasher in its initial state.
+    pub fn new() -> Self {
+        Fnv1a128 {
+            state: Self::OFFSET,
+        }
+    }
+
+    /// Feeds bytes: `h = (h XOR byte) × prime` for each.
+    pub fn update(&mut self, bytes: &[u8]) {
+        let mut h = self.state;
+        for &b in bytes {
+            h ^= u128::from(b);
+            h = h.wrapping_mul(Self::PRIME);
+        }
+        self.state = h;
+    }
+
+    /// The hash of everything fed so far.
+    pub fn finish(&self) -> u128 {
+        self.state
+    }
+}
+
+impl Default for Fnv1a128 {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Write for Fnv1a128 {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.update(buf);
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        Ok(())
+    }
+}
+
+/// FMI spelling of a causality.
+pub fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Independent => "independent",
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+    }
+}
+
+/// FMI spelling of a variability.
+pub fn variability_name(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Continuous => "continuous",
+    }
+}
+
+/// FMI spelling of an `initial` attribute.
+pub fn initial_name(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Calculated => "calculated",
+    }
+}
+
+/// FMI element name of a type (`Real`, `Integer`, `Boolean`).
+pub fn type_name(t: VarType) -> &'static str {
+    match t {
+        VarType::Real => "Real",
+        VarType::Integer => "Integer",
+        VarType::Boolean => "Boolean",
+    }
+}
+
+/// The `start` attribute of `v` as written in the XML, if it has one: Reals in Rust's shortest
+/// round-trip form (`{:?}`, so parsing it gives back the exact `f64`), Integers in decimal,
+/// Booleans as `true`/`false`.
+pub fn start_attribute(v: &Variable, defaults: &Params) -> Option<String> {
+    let x = crate::variables::start_value(v, defaults)?;
+    Some(match v.family.ty {
+        VarType::Real => format!("{x:?}"),
+        VarType::Integer => format!("{}", x as i64),
+        VarType::Boolean => (if x != 0.0 { "true" } else { "false" }).to_string(),
+    })
+}
+
+/// Whether `v` is an `InitialUnknown` by FMPy's and fmi-rs' rule: an output with initial
+/// approx or calculated, or a calculated parameter (no states are exposed, so no derivatives).
+pub fn is_initial_unknown(f: &Family) -> bool {
+    (f.causality == Causality::Output && f.initial == Some(Initial::Calculated))
+        || f.causality == Causality::CalculatedParameter
+}
+
+/// The units used by the table's Real variables, in [`Unit::ALL`] order.
+pub fn units_used(table: &Table) -> Vec<Unit> {
+    // families, not variables: the set depends only on which families exist
+    let used: BTreeSet<Unit> = crate::variables::FAMILIES
+        .iter()
+        .filter(|f| f.shape.count(table.links()) > 0)
+        .filter_map(|f| f.unit)
+        .collect();
+    Unit::ALL.into_iter().filter(|u| used.contains(u)).collect()
+}
+
+/// The model's one-paragraph description for `n` links (the `description` attribute).
+pub fn model_summary(n: usize) -> String {
+    format!(
+        "Preloaded {n}-link compliant S-structure for cobots (paper Section 3.1, Eq. 1-15): \
+         {n} rigid links in series, {} preloaded joints (joint 1 at the grounded left end), \
+         small-angle planar bending dynamics integrated with fixed-step RK4. Inputs: tip force T_r \
+         (positive pushes the tip down) and tip torque M_r (positive turns the last link clockwise). \
+         y up, angles counter-clockwise positive, SI units.",
+        n - 1
+    )
+}
+
+/// Writes the description for `n` links into `out`, with `guid` (or without the attribute when
+/// `None`, which is what the GUID hashes), and returns the sink.
+fn write_description<W: Write>(n: usize, guid: Option<&str>, out: W) -> io::Result<W> {
+    let table = Table::new(n);
+    let defaults = Params::defaults(n);
+    let mut w = Writer::new_with_indent(out, b' ', 2);
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+
+    let summary = model_summary(n);
+    let version = env!("CARGO_PKG_VERSION");
+    let tool = format!("sstruct-fmu {version} (quick-xml)");
+    let mut root = w
+        .create_element("fmiModelDescription")
+        .with_attribute(("fmiVersion", "2.0"))
+        .with_attribute(("modelName", MODEL_IDENTIFIER));
+    if let Some(g) = guid {
+        root = root.with_attribute(("guid", g));
+    }
+    root.with_attribute(("description", summary.as_str()))
+        .with_attribute(("author", "sstruct developers"))
+        .with_attribute(("version", version))
+        .with_attribute(("copyright", "Copyright (c) the sstruct developers"))
+        .with_attribute(("license", env!("CARGO_PKG_LICENSE")))
+        .with_attribute(("generationTool", tool.as_str()))
+        .with_attribute(("variableNamingConvention", "structured"))
+        .with_attribute(("numberOfEventIndicators", "0"))
+        .write_inner_content(|w| {
+            write_cosimulation(w)?;
+            write_units(w, &table)?;
+            write_types(w, &table)?;
+            write_log_categories(w)?;
+            write_default_experiment(w)?;
+            write_variables(w, &table, &defaults)?;
+            write_structure(w, &table)
+        })?;
+    let mut out = w.into_inner();
+    out.write_all(b"\n")?;
+    Ok(out)
+}
+
+fn write_cosimulation<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
+    w.create_element("CoSimulation")
+        .with_attributes([
+            ("modelIdentifier", MODEL_IDENTIFIER),
+            ("needsExecutionTool", "false"),
+            ("canHandleVariableCommunicationStepSize", "true"),
+            ("canInterpolateInputs", "false"),
+            ("maxOutputDerivativeOrder", "0"),
+            ("canRunAsynchronuously", "false"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canNotUseMemoryManagementFunctions", "true"),
+            ("canGetAndSetFMUstate", "true"),
+            ("canSerializeFMUstate", "true"),
+            ("providesDirectionalDerivative", "false"),
+        ])
+        .write_empty()?;
+    Ok(())
+}
+
+fn write_units<W: Write>(w: &mut Writer<W>, table: &Table) -> io::Result<()> {
+    let units = units_used(table);
+    if units.is_empty() {
+        return Ok(());
+    }
+    w.create_element("UnitDefinitions")
+        .write_inner_content(|w| {
+            for u in units {
+                w.create_element("Unit")
+                    .with_attribute(("name", u.name()))
+                    .write_inner_content(|w| {
+                        let (kg, m, s, rad) = u.exponents();
+                        let exps: Vec<(&str, String)> =
+                            [("kg", kg), ("m", m), ("s", s), ("rad", rad)]
+                                .into_iter()
+                                .filter(|&(_, e)| e != 0)
+                                .map(|(k, e)| (k, e.to_string()))
+                                .collect();
+                        w.create_element("BaseUnit")
+                            .with_attributes(exps.iter().map(|(k, e)| (*k, e.as_str())))
+                            .write_empty()?;
+                        if let Some((name, factor)) = u.display() {
+                            let factor = format!("{factor:?}");
+                            w.create_element("DisplayUnit")
+                                .with_attribute(("name", name))
+                                .with_attribute(("factor", factor.as_str()))
+                                .write_empty()?;
+                        }
+                        Ok(())
+                    })?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+fn write_types<W: Write>(w: &mut Writer<W>, table: &Table) -> io::Result<()> {
+    let units = units_used(table);
+    if units.is_empty() {
+        return Ok(());
+    }
+    w.create_element("TypeDefinitions")
+        .write_inner_content(|w| {
+            for u in units {
+                let (name, quantity) = u.declared_type();
+                w.create_element("SimpleType")
+                    .with_attribute(("name", name))
+                    .write_inner_content(|w| {
+                        let mut real = w
+                            .create_element("Real")
+                            .with_attribute(("quantity", quantity))
+                            .with_attribute(("unit", u.name()));
+                        if let Some((display, _)) = u.display() {
+                            real = real.with_attribute(("displayUnit", display));
+                        }
+                        real.write_empty()?;
+                        Ok(())
+                    })?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+fn write_log_categories<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
+    w.create_element("LogCategories").write_inner_content(|w| {
+        for (name, description) in LOG_CATEGORIES {
+            w.create_element("Category")
+                .with_attribute(("name", *name))
+                .with_attribute(("description", *description))
+                .write_empty()?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+fn write_default_experiment<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
+    let (t0, t1, h) = DEFAULT_EXPERIMENT;
+    let (t0, t1, h) = (format!("{t0:?}"), format!("{t1:?}"), format!("{h:?}"));
+    w.create_element("DefaultExperiment")
+        .with_attribute(("startTime", t0.as_str()))
+        .with_attribute(("stopTime", t1.as_str()))
+        .with_attribute(("stepSize", h.as_str()))
+        .write_empty()?;
+    Ok(())
+}
+
+fn write_variables<W: Write>(
+    w: &mut Writer<W>,
+    table: &Table,
+    defaults: &Params,
+) -> io::Result<()> {
+    w.create_element("ModelVariables")
+        .write_inner_content(|w| {
+            for v in table.iter() {
+                let f = v.family;
+                let name = v.name();
+                let description = v.description();
+                let vr = v.vr.to_string();
+                let mut sv = w
+                    .create_element("ScalarVariable")
+                    .with_attribute(("name", name.as_str()))
+                    .with_attribute(("valueReference", vr.as_str()))
+                    .with_attribute(("description", description.as_str()))
+                    .with_attribute(("causality", causality_name(f.causality)))
+                    .with_attribute(("variability", variability_name(f.variability)));
+                if let Some(initial) = f.initial {
+                    sv = sv.with_attribute(("initial", initial_name(initial)));
+                }
+                let start = start_attribute(&v, defaults);
+                sv.write_inner_content(|w| {
+                    let mut el = w.create_element(type_name(f.ty));
+                    if let Some(u) = f.unit {
+                        el = el
+                            .with_attribute(("declaredType", u.declared_type().0))
+                            .with_attribute(("unit", u.name()));
+                    }
+                    if let Some(s) = &start {
+                        el = el.with_attribute(("start", s.as_str()));
+                    }
+                    el.write_empty()?;
+                    Ok(())
+                })?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+fn write_structure<W: Write>(w: &mut Writer<W>, table: &Table) -> io::Result<()> {
+    // 1-based positions in ModelVariables, which lists table.iter() in order
+    let indexed: Vec<(usize, &'static Family)> = table
+        .iter()
+        .enumerate()
+        .map(|(i, v)| (i + 1, v.family))
+        .collect();
+    let inputs: Vec<String> = indexed
+        .iter()
+        .filter(|(_, f)| f.causality == Causality::Input)
+        .map(|(i, _)| i.to_string())
+        .collect();
+    let inputs = inputs.join(" ");
+    let outputs: Vec<(usize, &Family)> = indexed
+        .iter()
+        .filter(|(_, f)| f.causality == Causality::Output)
+        .map(|&(i, f)| (i, f))
+        .collect();
+    let initial: Vec<usize> = indexed
+        .iter()
+        .filter(|(_, f)| is_initial_unknown(f))
+        .map(|&(i, _)| i)
+        .collect();
+    w.create_element("ModelStructure")
+        .write_inner_content(|w| {
+            if !outputs.is_empty() {
+                w.create_element("Outputs").write_inner_content(|w| {
+                    for (i, f) in &outputs {
+                        let index = i.to_string();
+                        // "" = no direct dependency on any input: a function of the state only
+                        let deps = if f.feedthrough { inputs.as_str() } else { "" };
+                        w.create_element("Unknown")
+                            .with_attribute(("index", index.as_str()))
+                            .with_attribute(("dependencies", deps))
+                            .write_empty()?;
+                    }
+                    Ok(())
+                })?;
+            }
+            if !initial.is_empty() {
+                // no `dependencies`: during initialisation an unknown may depend on every
+                // parameter and (through the static equilibrium) every input
+                w.create_element("InitialUnknowns")
+                    .write_inner_content(|w| {
+                        for i in &initial {
+                            let index = i.to_string();
+                            w.create_element("Unknown")
+                                .with_attribute(("index", index.as_str()))
+                                .write_empty()?;
+                        }
+                        Ok(())
+                    })?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fnv1a_128_matches_the_published_vectors() {
+        // draft-eastlake-fnv test vectors for FNV-1a 128
+        let h = |s: &str| {
+            let mut f = Fnv1a128::new();
+            f.update(s.as_bytes());
+            f.finish()
+        };
+        assert_eq!(h(""), 0x6c62272e07bb014262b821756295c58d);
+        assert_eq!(h("a"), 0xd228cb696f1a8caf78912b704e4a8964);
+        assert_eq!(h("foobar"), 0x343e1662793c64bf6f0d3597ba446f18);
+    }
+
+    #[test]
+    fn links_are_checked_before_anything_is_built() {
+        assert_eq!(check_fmu_links(1), Err(LinksError::TooFew(1)));
+        assert_eq!(check_fmu_links(6), Ok(6));
+        assert_eq!(
+            check_fmu_links(1_000_000_000),
+            Err(LinksError::TooMany(1_000_000_000))
+        );
+    }
+
+    #[test]
+    fn guid_is_formatted_like_a_guid() {
+        let g = format_guid(0x0123456789abcdef_fedcba9876543210);
+        assert_eq!(g, "{01234567-89ab-cdef-fedc-ba9876543210}");
+    }
 }

@@ -1,0 +1,541 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="sstruct" guid="{5aea25b0-41a0-666f-c08a-80758dfca4bc}" description="Preloaded 6-link compliant S-structure for cobots (paper Section 3.1, Eq. 1-15): 6 rigid links in series, 5 preloaded joints (joint 1 at the grounded left end), small-angle planar bending dynamics integrated with fixed-step RK4. Inputs: tip force T_r (positive pushes the tip down) and tip torque M_r (positive turns the last link clockwise). y up, angles counter-clockwise positive, SI units." author="sstruct developers" version="0.1.0" copyright="Copyright (c) the sstruct developers" license="MIT" generationTool="sstruct-fmu 0.1.0 (quick-xml)" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="sstruct" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1000.0"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="1/rad">
+      <BaseUnit rad="-1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
+    </Unit>
+    <Unit name="J">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Time">
+      <Real quantity="Time" unit="s"/>
+    </SimpleType>
+    <SimpleType name="Length">
+      <Real quantity="Length" unit="m" displayUnit="mm"/>
+    </SimpleType>
+    <SimpleType name="Velocity">
+      <Real quantity="Velocity" unit="m/s"/>
+    </SimpleType>
+    <SimpleType name="Acceleration">
+      <Real quantity="Acceleration" unit="m/s2"/>
+    </SimpleType>
+    <SimpleType name="Mass">
+      <Real quantity="Mass" unit="kg"/>
+    </SimpleType>
+    <SimpleType name="Inertia">
+      <Real quantity="MomentOfInertia" unit="kg.m2"/>
+    </SimpleType>
+    <SimpleType name="Force">
+      <Real quantity="Force" unit="N"/>
+    </SimpleType>
+    <SimpleType name="Torque">
+      <Real quantity="Torque" unit="N.m"/>
+    </SimpleType>
+    <SimpleType name="Angle">
+      <Real quantity="Angle" unit="rad" displayUnit="deg"/>
+    </SimpleType>
+    <SimpleType name="AngularVelocity">
+      <Real quantity="AngularVelocity" unit="rad/s" displayUnit="deg/s"/>
+    </SimpleType>
+    <SimpleType name="InverseAngle">
+      <Real quantity="InverseAngle" unit="1/rad"/>
+    </SimpleType>
+    <SimpleType name="TranslationalStiffness">
+      <Real quantity="TranslationalSpringConstant" unit="N/m"/>
+    </SimpleType>
+    <SimpleType name="RotationalStiffness">
+      <Real quantity="RotationalSpringConstant" unit="N.m/rad"/>
+    </SimpleType>
+    <SimpleType name="TranslationalDamping">
+      <Real quantity="TranslationalDampingConstant" unit="N.s/m"/>
+    </SimpleType>
+    <SimpleType name="RotationalDamping">
+      <Real quantity="RotationalDampingConstant" unit="N.m.s/rad"/>
+    </SimpleType>
+    <SimpleType name="Energy">
+      <Real quantity="Energy" unit="J"/>
+    </SimpleType>
+    <SimpleType name="Ratio">
+      <Real quantity="Ratio" unit="1"/>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Calls that return fmi2Error or fmi2Fatal, with the reason"/>
+    <Category name="logStatusWarning" description="Calls that return fmi2Warning or fmi2Discard, with the reason"/>
+    <Category name="logCalls" description="Every fmi2 function call with its arguments"/>
+    <Category name="logAll" description="All of the above"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous">
+      <Real declaredType="Time" unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="N" valueReference="1" description="Number of links N of the beam (N - 1 preloaded joints); fixed when the FMU is packaged" causality="output" variability="constant" initial="exact">
+      <Integer start="6"/>
+    </ScalarVariable>
+    <ScalarVariable name="l" valueReference="2" description="Length l of every link (Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Length" unit="m" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="m" valueReference="3" description="Mass m of every link (Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Mass" unit="kg" start="0.098"/>
+    </ScalarVariable>
+    <ScalarVariable name="J" valueReference="4" description="Rotational inertia J of every link about its barycenter (Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Inertia" unit="kg.m2" start="8.167e-5"/>
+    </ScalarVariable>
+    <ScalarVariable name="c0" valueReference="5" description="Viscous damping c0 of every joint, torque -c0*der(alpha) (Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="RotationalDamping" unit="N.m.s/rad" start="0.3"/>
+    </ScalarVariable>
+    <ScalarVariable name="g" valueReference="6" description="Gravity g acting in -y on every barycenter (bending plane vertical); 0 switches it off" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Acceleration" unit="m/s2" start="9.81"/>
+    </ScalarVariable>
+    <ScalarVariable name="k_gnd_l" valueReference="7" description="Ground spring on the left-end height y_l (Eq. 15)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="TranslationalStiffness" unit="N/m" start="1000000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="k_gnd_r" valueReference="8" description="Ground spring on the first link&apos;s angle theta[1] (Eq. 15)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="RotationalStiffness" unit="N.m/rad" start="10000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="k[1]" valueReference="9" description="Linear stiffness k of joint 1 past its preload (Eq. 1; joint 1 at the clamp)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="RotationalStiffness" unit="N.m/rad" start="9.1875"/>
+    </ScalarVariable>
+    <ScalarVariable name="k[2]" valueReference="10" description="Linear stiffness k of joint 2 past its preload (Eq. 1; joint 1 at the clamp)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="RotationalStiffness" unit="N.m/rad" start="9.1875"/>
+    </ScalarVariable>
+    <ScalarVariable name="k[3]" valueReference="11" description="Linear stiffness k of joint 3 past its preload (Eq. 1; joint 1 at the clamp)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="RotationalStiffness" unit="N.m/rad" start="9.1875"/>
+    </ScalarVariable>
+    <ScalarVariable name="k[4]" valueReference="12" description="Linear stiffness k of joint 4 past its preload (Eq. 1; joint 1 at the clamp)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="RotationalStiffness" unit="N.m/rad" start="9.1875"/>
+    </ScalarVariable>
+    <ScalarVariable name="k[5]" valueReference="13" description="Linear stiffness k of joint 5 past its preload (Eq. 1; joint 1 at the clamp)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="RotationalStiffness" unit="N.m/rad" start="9.1875"/>
+    </ScalarVariable>
+    <ScalarVariable name="M0[1]" valueReference="14" description="Preload torque M0 of joint 1: M = (2 M0/pi) atan(f alpha) + k alpha (Eq. 1 corrected; joint 1 at the clamp, Table 1 numbers joints from the tip)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Torque" unit="N.m" start="2.72"/>
+    </ScalarVariable>
+    <ScalarVariable name="M0[2]" valueReference="15" description="Preload torque M0 of joint 2: M = (2 M0/pi) atan(f alpha) + k alpha (Eq. 1 corrected; joint 1 at the clamp, Table 1 numbers joints from the tip)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Torque" unit="N.m" start="1.91"/>
+    </ScalarVariable>
+    <ScalarVariable name="M0[3]" valueReference="16" description="Preload torque M0 of joint 3: M = (2 M0/pi) atan(f alpha) + k alpha (Eq. 1 corrected; joint 1 at the clamp, Table 1 numbers joints from the tip)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Torque" unit="N.m" start="1.32"/>
+    </ScalarVariable>
+    <ScalarVariable name="M0[4]" valueReference="17" description="Preload torque M0 of joint 4: M = (2 M0/pi) atan(f alpha) + k alpha (Eq. 1 corrected; joint 1 at the clamp, Table 1 numbers joints from the tip)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Torque" unit="N.m" start="0.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="M0[5]" valueReference="18" description="Preload torque M0 of joint 5: M = (2 M0/pi) atan(f alpha) + k alpha (Eq. 1 corrected; joint 1 at the clamp, Table 1 numbers joints from the tip)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Torque" unit="N.m" start="0.39"/>
+    </ScalarVariable>
+    <ScalarVariable name="f[1]" valueReference="19" description="Approximation factor f of joint 1&apos;s atan law (Eq. 1), f = tan(pi (1 - eps_rel)/2)/alpha_ref; default eps_rel = 1 % at alpha_ref = 0.01 rad" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="InverseAngle" unit="1/rad" start="6365.674116287169"/>
+    </ScalarVariable>
+    <ScalarVariable name="f[2]" valueReference="20" description="Approximation factor f of joint 2&apos;s atan law (Eq. 1), f = tan(pi (1 - eps_rel)/2)/alpha_ref; default eps_rel = 1 % at alpha_ref = 0.01 rad" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="InverseAngle" unit="1/rad" start="6365.674116287169"/>
+    </ScalarVariable>
+    <ScalarVariable name="f[3]" valueReference="21" description="Approximation factor f of joint 3&apos;s atan law (Eq. 1), f = tan(pi (1 - eps_rel)/2)/alpha_ref; default eps_rel = 1 % at alpha_ref = 0.01 rad" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="InverseAngle" unit="1/rad" start="6365.674116287169"/>
+    </ScalarVariable>
+    <ScalarVariable name="f[4]" valueReference="22" description="Approximation factor f of joint 4&apos;s atan law (Eq. 1), f = tan(pi (1 - eps_rel)/2)/alpha_ref; default eps_rel = 1 % at alpha_ref = 0.01 rad" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="InverseAngle" unit="1/rad" start="6365.674116287169"/>
+    </ScalarVariable>
+    <ScalarVariable name="f[5]" valueReference="23" description="Approximation factor f of joint 5&apos;s atan law (Eq. 1), f = tan(pi (1 - eps_rel)/2)/alpha_ref; default eps_rel = 1 % at alpha_ref = 0.01 rad" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="InverseAngle" unit="1/rad" start="6365.674116287169"/>
+    </ScalarVariable>
+    <ScalarVariable name="h_int" valueReference="24" description="Largest RK4 substep; a communication step is split into ceil(H/h_int) equal substeps. Refused above the stability limit h_stable" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Time" unit="s" start="1e-5"/>
+    </ScalarVariable>
+    <ScalarVariable name="init_static" valueReference="25" description="Start at the static equilibrium under gravity and the start values of T_r, M_r (true), or at the start coordinates *_start at rest (false)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="impactor" valueReference="26" description="Switch on the built-in impactor: drop mass m_d released from rest at t = 0 on a pull-only cable (k_d, c_d) hanging from the tip; its force F_d adds to T_r" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="m_d" valueReference="27" description="Impactor drop mass m_d (Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Mass" unit="kg" start="0.22"/>
+    </ScalarVariable>
+    <ScalarVariable name="k_d" valueReference="28" description="Impactor cable stiffness k_d (Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="TranslationalStiffness" unit="N/m" start="400.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="c_d" valueReference="29" description="Impactor cable damping c_d (Table 1); F_d = max(0, k_d e + c_d der(e)) while the elongation e &gt; 0" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="TranslationalDamping" unit="N.s/m" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="drop_height" valueReference="30" description="Slack of the impactor cable at release: the mass falls this far before the cable goes taut (default g 0.225^2/2: taut at t = 0.225 s)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Length" unit="m" start="0.248315625"/>
+    </ScalarVariable>
+    <ScalarVariable name="L_d" valueReference="31" description="Rest length of the impactor cable; places the drop mass (y_m), does not change the dynamics" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Length" unit="m" start="0.3"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_l_start" valueReference="32" description="Start height of the left end y_l, used when init_static = false" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Length" unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_1_start" valueReference="33" description="Start angle of link 1 (counter-clockwise positive), used when init_static = false" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Angle" unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="alpha_start[1]" valueReference="34" description="Start angle of joint 1 (counter-clockwise positive), used when init_static = false" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Angle" unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="alpha_start[2]" valueReference="35" description="Start angle of joint 2 (counter-clockwise positive), used when init_static = false" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Angle" unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="alpha_start[3]" valueReference="36" description="Start angle of joint 3 (counter-clockwise positive), used when init_static = false" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Angle" unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="alpha_start[4]" valueReference="37" description="Start angle of joint 4 (counter-clockwise positive), used when init_static = false" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Angle" unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="alpha_start[5]" valueReference="38" description="Start angle of joint 5 (counter-clockwise positive), used when init_static = false" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Angle" unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="h_stable" valueReference="39" description="RK4 stability limit of the stiffest mode (joints at alpha = 0, stiffness 2 M0 f/pi + k); h_int must not exceed it" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Time" unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_yield_down[1]" valueReference="40" description="Downward tip load T_r &gt; 0 at which joint 1 reaches its preload, |bending moment| = M0 (gravity included, M_r = 0)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_yield_down[2]" valueReference="41" description="Downward tip load T_r &gt; 0 at which joint 2 reaches its preload, |bending moment| = M0 (gravity included, M_r = 0)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_yield_down[3]" valueReference="42" description="Downward tip load T_r &gt; 0 at which joint 3 reaches its preload, |bending moment| = M0 (gravity included, M_r = 0)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_yield_down[4]" valueReference="43" description="Downward tip load T_r &gt; 0 at which joint 4 reaches its preload, |bending moment| = M0 (gravity included, M_r = 0)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_yield_down[5]" valueReference="44" description="Downward tip load T_r &gt; 0 at which joint 5 reaches its preload, |bending moment| = M0 (gravity included, M_r = 0)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_yield_up[1]" valueReference="45" description="Upward tip load (T_r &lt; 0) at which joint 1 reaches its preload (gravity included, M_r = 0)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_yield_up[2]" valueReference="46" description="Upward tip load (T_r &lt; 0) at which joint 2 reaches its preload (gravity included, M_r = 0)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_yield_up[3]" valueReference="47" description="Upward tip load (T_r &lt; 0) at which joint 3 reaches its preload (gravity included, M_r = 0)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_yield_up[4]" valueReference="48" description="Upward tip load (T_r &lt; 0) at which joint 4 reaches its preload (gravity included, M_r = 0)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_yield_up[5]" valueReference="49" description="Upward tip load (T_r &lt; 0) at which joint 5 reaches its preload (gravity included, M_r = 0)" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_r" valueReference="50" description="External force at the tip; positive pushes the tip DOWN (-y), potential +T_r*y_tip (paper Eq. 4); held over each step" causality="input" variability="continuous">
+      <Real declaredType="Force" unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="M_r" valueReference="51" description="External torque at the tip; positive turns the last link CLOCKWISE, potential +M_r*theta_tip (paper Eq. 4); held over each step" causality="input" variability="continuous">
+      <Real declaredType="Torque" unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_l" valueReference="52" description="Height of the left (grounded) end, +y up" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta[1]" valueReference="53" description="Absolute angle of link 1, counter-clockwise positive (Eq. 9)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta[2]" valueReference="54" description="Absolute angle of link 2, counter-clockwise positive (Eq. 9)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta[3]" valueReference="55" description="Absolute angle of link 3, counter-clockwise positive (Eq. 9)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta[4]" valueReference="56" description="Absolute angle of link 4, counter-clockwise positive (Eq. 9)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta[5]" valueReference="57" description="Absolute angle of link 5, counter-clockwise positive (Eq. 9)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta[6]" valueReference="58" description="Absolute angle of link 6, counter-clockwise positive (Eq. 9)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="alpha[1]" valueReference="59" description="Angle of joint 1, theta[i+1] - theta[i], counter-clockwise positive" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="alpha[2]" valueReference="60" description="Angle of joint 2, theta[i+1] - theta[i], counter-clockwise positive" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="alpha[3]" valueReference="61" description="Angle of joint 3, theta[i+1] - theta[i], counter-clockwise positive" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="alpha[4]" valueReference="62" description="Angle of joint 4, theta[i+1] - theta[i], counter-clockwise positive" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="alpha[5]" valueReference="63" description="Angle of joint 5, theta[i+1] - theta[i], counter-clockwise positive" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="y[1]" valueReference="64" description="Height of the barycenter of link 1 (small-angle kinematics, Eq. 6), +y up" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y[2]" valueReference="65" description="Height of the barycenter of link 2 (small-angle kinematics, Eq. 6), +y up" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y[3]" valueReference="66" description="Height of the barycenter of link 3 (small-angle kinematics, Eq. 6), +y up" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y[4]" valueReference="67" description="Height of the barycenter of link 4 (small-angle kinematics, Eq. 6), +y up" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y[5]" valueReference="68" description="Height of the barycenter of link 5 (small-angle kinematics, Eq. 6), +y up" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y[6]" valueReference="69" description="Height of the barycenter of link 6 (small-angle kinematics, Eq. 6), +y up" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_exact[1]" valueReference="70" description="Height of the barycenter of link 1 with exact trigonometry (Section 3.2), +y up" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_exact[2]" valueReference="71" description="Height of the barycenter of link 2 with exact trigonometry (Section 3.2), +y up" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_exact[3]" valueReference="72" description="Height of the barycenter of link 3 with exact trigonometry (Section 3.2), +y up" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_exact[4]" valueReference="73" description="Height of the barycenter of link 4 with exact trigonometry (Section 3.2), +y up" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_exact[5]" valueReference="74" description="Height of the barycenter of link 5 with exact trigonometry (Section 3.2), +y up" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_exact[6]" valueReference="75" description="Height of the barycenter of link 6 with exact trigonometry (Section 3.2), +y up" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="M[1]" valueReference="76" description="Elastic torque of joint 1, M(alpha) of Eq. 1 (damping excluded), same sign as alpha" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Torque" unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="M[2]" valueReference="77" description="Elastic torque of joint 2, M(alpha) of Eq. 1 (damping excluded), same sign as alpha" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Torque" unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="M[3]" valueReference="78" description="Elastic torque of joint 3, M(alpha) of Eq. 1 (damping excluded), same sign as alpha" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Torque" unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="M[4]" valueReference="79" description="Elastic torque of joint 4, M(alpha) of Eq. 1 (damping excluded), same sign as alpha" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Torque" unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="M[5]" valueReference="80" description="Elastic torque of joint 5, M(alpha) of Eq. 1 (damping excluded), same sign as alpha" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Torque" unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_tip" valueReference="81" description="Height of the free tip P_N+1, +y up" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_tip" valueReference="82" description="Vertical velocity of the tip, +y up" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="a_tip" valueReference="83" description="Vertical acceleration of the tip under the current inputs, +y up (direct feedthrough of T_r, M_r)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_tip" valueReference="84" description="Angle of the last link at the tip, counter-clockwise positive" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_tip" valueReference="85" description="Angular velocity of the last link, counter-clockwise positive" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="AngularVelocity" unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_d" valueReference="86" description="Impactor cable force (&gt;= 0), pulling the tip down; 0 while slack or without the impactor" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="e_d" valueReference="87" description="Impactor cable elongation y_tip - y_m - L_d; the cable is slack while e_d &lt;= 0" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_m" valueReference="88" description="Height of the impactor&apos;s drop mass, +y up (constant without the impactor)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_m" valueReference="89" description="Vertical velocity of the drop mass, +y up" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eps_n" valueReference="90" description="Small-angle error of the last barycenter&apos;s height, eps_n (Section 3.2)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="eps_rel" valueReference="91" description="Relative small-angle error eps_n,rel of the last barycenter (Section 3.2; the paper reports about 1.5 % at most)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Ratio" unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_kin" valueReference="92" description="Kinetic energy of the links (and of the drop mass with the impactor)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_pot" valueReference="93" description="Potential energy: joints + ground springs + gravity + impactor (E_joint + E_ground + E_grav + E_imp)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_diss" valueReference="94" description="Energy dissipated so far by the joint and cable damping" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="W_ext" valueReference="95" description="Work done on the beam so far by the inputs T_r and M_r" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_joint" valueReference="96" description="Elastic energy stored in the preloaded joints" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_ground" valueReference="97" description="Elastic energy stored in the two ground springs" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_grav" valueReference="98" description="Gravitational energy of the links, m g sum(y), zero at y = 0" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_imp" valueReference="99" description="Impactor energy: cable elastic energy plus the drop mass&apos;s gravitational energy" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_balance" valueReference="100" description="Energy balance E_kin + E_pot + E_diss - W_ext: constant in time up to integration error" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="2" dependencies=""/>
+      <Unknown index="53" dependencies=""/>
+      <Unknown index="54" dependencies=""/>
+      <Unknown index="55" dependencies=""/>
+      <Unknown index="56" dependencies=""/>
+      <Unknown index="57" dependencies=""/>
+      <Unknown index="58" dependencies=""/>
+      <Unknown index="59" dependencies=""/>
+      <Unknown index="60" dependencies=""/>
+      <Unknown index="61" dependencies=""/>
+      <Unknown index="62" dependencies=""/>
+      <Unknown index="63" dependencies=""/>
+      <Unknown index="64" dependencies=""/>
+      <Unknown index="65" dependencies=""/>
+      <Unknown index="66" dependencies=""/>
+      <Unknown index="67" dependencies=""/>
+      <Unknown index="68" dependencies=""/>
+      <Unknown index="69" dependencies=""/>
+      <Unknown index="70" dependencies=""/>
+      <Unknown index="71" dependencies=""/>
+      <Unknown index="72" dependencies=""/>
+      <Unknown index="73" dependencies=""/>
+      <Unknown index="74" dependencies=""/>
+      <Unknown index="75" dependencies=""/>
+      <Unknown index="76" dependencies=""/>
+      <Unknown index="77" dependencies=""/>
+      <Unknown index="78" dependencies=""/>
+      <Unknown index="79" dependencies=""/>
+      <Unknown index="80" dependencies=""/>
+      <Unknown index="81" dependencies=""/>
+      <Unknown index="82" dependencies=""/>
+      <Unknown index="83" dependencies=""/>
+      <Unknown index="84" dependencies="51 52"/>
+      <Unknown index="85" dependencies=""/>
+      <Unknown index="86" dependencies=""/>
+      <Unknown index="87" dependencies=""/>
+      <Unknown index="88" dependencies=""/>
+      <Unknown index="89" dependencies=""/>
+      <Unknown index="90" dependencies=""/>
+      <Unknown index="91" dependencies=""/>
+      <Unknown index="92" dependencies=""/>
+      <Unknown index="93" dependencies=""/>
+      <Unknown index="94" dependencies=""/>
+      <Unknown index="95" dependencies=""/>
+      <Unknown index="96" dependencies=""/>
+      <Unknown index="97" dependencies=""/>
+      <Unknown index="98" dependencies=""/>
+      <Unknown index="99" dependencies=""/>
+      <Unknown index="100" dependencies=""/>
+      <Unknown index="101" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
+      <Unknown index="95"/>
+      <Unknown index="96"/>
+      <Unknown index="97"/>
+      <Unknown index="98"/>
+      <Unknown index="99"/>
+      <Unknown index="100"/>
+      <Unknown index="101"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
