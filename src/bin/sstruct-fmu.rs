@@ -1,1 +1,154 @@
-fn main() {}
+//! `sstruct-fmu`: packages the FMI 2.0 Co-Simulation FMU of the preloaded beam.
+//!
+//! ```text
+//! cargo build --release && cargo run --release --bin sstruct-fmu -- [--links N] [--out PATH] [--lib PATH]
+//! cargo run --bin sstruct-fmu -- --xml [--links N] [--out PATH]
+//! ```
+//!
+//! Paths: the default output `fmu/sstruct.fmu` is anchored at the crate root (the
+//! `CARGO_MANIFEST_DIR` this binary was compiled in), so it lands in the same place whatever the
+//! current directory; a path given with `--out` or `--lib` is taken as given (relative to the
+//! current directory, as for any command). The library defaults to `libsstruct.so` next to this
+//! executable, i.e. the cdylib cargo built in the same profile (`target/release/`).
+
+use sstruct::description::{self, MAX_FMU_LINKS, MIN_FMU_LINKS};
+use sstruct::package;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Links of the default FMU (the paper's prototype).
+const DEFAULT_LINKS: u64 = 6;
+
+const USAGE: &str = "\
+usage: sstruct-fmu [--links N] [--out PATH] [--lib PATH]
+       sstruct-fmu --xml [--links N] [--out PATH]
+
+Writes the FMI 2.0 Co-Simulation FMU of the preloaded N-link S-structure.
+  --links N   number of links, 2 <= N <= 10000 (default 6)
+  --out PATH  output file (default: fmu/sstruct.fmu in the crate root;
+              with --xml: standard output)
+  --lib PATH  the shared library to ship (default: libsstruct.so next to this
+              executable; build it with `cargo build --release`)
+  --xml       write only modelDescription.xml (regenerate the committed copy with
+              `cargo run --bin sstruct-fmu -- --xml --out modelDescription/modelDescription.xml`)
+  -h, --help  this text";
+
+struct Args {
+    links: u64,
+    out: Option<PathBuf>,
+    lib: Option<PathBuf>,
+    xml: bool,
+}
+
+fn parse_args() -> Result<Option<Args>, String> {
+    let mut args = Args {
+        links: DEFAULT_LINKS,
+        out: None,
+        lib: None,
+        xml: false,
+    };
+    let mut it = std::env::args_os().skip(1);
+    while let Some(a) = it.next() {
+        let a = a
+            .into_string()
+            .map_err(|a| format!("argument {a:?} is not UTF-8"))?;
+        let mut value = |flag: &str| {
+            it.next()
+                .ok_or_else(|| format!("{flag} needs a value"))
+                .map(PathBuf::from)
+        };
+        match a.as_str() {
+            "-h" | "--help" => return Ok(None),
+            "--xml" => args.xml = true,
+            "--out" => args.out = Some(value("--out")?),
+            "--lib" => args.lib = Some(value("--lib")?),
+            "--links" => {
+                let v = value("--links")?;
+                let v = v.to_string_lossy();
+                // parse as u64 so that absurd sizes are refused by the range check, not by
+                // an overflow or an allocation
+                args.links = v.trim().parse::<u64>().map_err(|_| {
+                    format!(
+                        "--links {v}: expected a whole number of links, \
+                         {MIN_FMU_LINKS} <= N <= {MAX_FMU_LINKS}"
+                    )
+                })?;
+            }
+            other => return Err(format!("unknown argument '{other}'")),
+        }
+    }
+    Ok(Some(args))
+}
+
+fn default_out() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fmu/sstruct.fmu")
+}
+
+fn default_lib() -> Result<PathBuf, String> {
+    let exe = std::env::current_exe()
+        .map_err(|e| format!("cannot locate this executable to find libsstruct.so: {e}"))?;
+    let dir = exe
+        .parent()
+        .ok_or_else(|| format!("{} has no parent directory", exe.display()))?;
+    Ok(dir.join("libsstruct.so"))
+}
+
+fn run(args: Args) -> Result<(), String> {
+    let n = description::check_fmu_links(args.links).map_err(|e| e.to_string())?;
+    if args.xml {
+        let xml = description::model_description(n);
+        return match &args.out {
+            Some(path) => std::fs::write(path, xml)
+                .map_err(|e| format!("cannot write {}: {e}", path.display())),
+            None => {
+                use std::io::Write;
+                std::io::stdout()
+                    .write_all(xml.as_bytes())
+                    .map_err(|e| format!("cannot write to standard output: {e}"))
+            }
+        };
+    }
+    let lib = match args.lib {
+        Some(l) => l,
+        None => default_lib()?,
+    };
+    if !lib.is_file() {
+        return Err(format!(
+            "shared library {} not found: build it with `cargo build --release` \
+             (or pass --lib PATH)",
+            lib.display()
+        ));
+    }
+    let out = args.out.unwrap_or_else(default_out);
+    let s = package::write_fmu(n, &lib, &out).map_err(|e| e.to_string())?;
+    println!(
+        "wrote {} ({} bytes): N = {}, guid {}, modelDescription.xml {} bytes, binary from {}",
+        out.display(),
+        s.fmu_bytes,
+        s.links,
+        s.guid,
+        s.description_bytes,
+        lib.display()
+    );
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match parse_args() {
+        Ok(None) => {
+            println!("{USAGE}");
+            ExitCode::SUCCESS
+        }
+        Ok(Some(args)) => match run(args) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("sstruct-fmu: error: {e}");
+                ExitCode::FAILURE
+            }
+        },
+        Err(e) => {
+            eprintln!("sstruct-fmu: error: {e}\n\n{USAGE}");
+            ExitCode::from(2)
+        }
+    }
+}

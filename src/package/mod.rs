@@ -1,1 +1,341 @@
 //! Packaging: writes the `.fmu` archive (model description, binary, documentation, resources).
+//!
+//! Layout (FMI 2.0 §2.3), every path relative with `/` separators:
+//! - `modelDescription.xml` — [`crate::description::model_description`]`(N)`;
+//! - `binaries/linux64/sstruct.so` — the crate's `libsstruct.so`, renamed to the
+//!   `modelIdentifier` (importers look for exactly this name);
+//! - `documentation/index.html` — [`documentation_html`]`(N)`, the variable list generated from
+//!   the same table as the XML;
+//! - `resources/sstruct.cfg` — [`resource_cfg`]`(N)`, from which the binary learns `N`.
+
+pub mod elf;
+
+use crate::description::{self, LinksError, MODEL_IDENTIFIER, RESOURCE_FILE};
+use crate::model::params::Params;
+use crate::variables::Table;
+use std::fmt;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+use zip::write::SimpleFileOptions;
+use zip::CompressionMethod;
+
+/// The 34 FMI 2.0 functions an FMU for Co-Simulation must export (25 common, 9 CS): importers
+/// such as FMPy load every one by name, whatever the capability flags say.
+pub const FMI2_CS_FUNCTIONS: [&str; 34] = [
+    // common
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    // co-simulation
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];
+
+/// Path of the binary inside the archive.
+pub fn binary_entry() -> String {
+    format!("binaries/linux64/{MODEL_IDENTIFIER}.so")
+}
+
+/// Why an FMU could not be written.
+#[derive(Debug)]
+pub enum PackageError {
+    /// The structure size is out of range.
+    Links(LinksError),
+    /// A file could not be read or written.
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: io::Error,
+    },
+    /// The library is not an x86-64 ELF shared object.
+    NotALibrary {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        why: String,
+    },
+    /// The library does not export every FMI 2.0 Co-Simulation function.
+    MissingFunctions {
+        /// The file.
+        path: PathBuf,
+        /// The missing function names, in [`FMI2_CS_FUNCTIONS`] order.
+        missing: Vec<&'static str>,
+    },
+}
+
+impl fmt::Display for PackageError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PackageError::Links(e) => e.fmt(f),
+            PackageError::Io { path, source } => write!(f, "{}: {source}", path.display()),
+            PackageError::NotALibrary { path, why } => write!(
+                f,
+                "{} is not a linux64 shared library: {why}",
+                path.display()
+            ),
+            PackageError::MissingFunctions { path, missing } => write!(
+                f,
+                "{} does not export {} of the {} FMI 2.0 Co-Simulation functions an importer \
+                 loads ({}); is it the sstruct cdylib built with the FMI layer?",
+                path.display(),
+                missing.len(),
+                FMI2_CS_FUNCTIONS.len(),
+                missing.join(", ")
+            ),
+        }
+    }
+}
+
+impl std::error::Error for PackageError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            PackageError::Io { source, .. } => Some(source),
+            PackageError::Links(e) => Some(e),
+            _ => None,
+        }
+    }
+}
+
+impl From<LinksError> for PackageError {
+    fn from(e: LinksError) -> Self {
+        PackageError::Links(e)
+    }
+}
+
+/// What [`write_fmu`] wrote.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FmuSummary {
+    /// Number of links.
+    pub links: usize,
+    /// The GUID in the model description.
+    pub guid: String,
+    /// The archive's entries, in order.
+    pub entries: Vec<String>,
+    /// Size of `modelDescription.xml` in bytes.
+    pub description_bytes: usize,
+    /// Size of the archive in bytes.
+    pub fmu_bytes: u64,
+}
+
+/// Checks that `bytes` (read from `path`) are an x86-64 ELF shared library exporting every
+/// function of [`FMI2_CS_FUNCTIONS`] from its dynamic symbol table.
+pub fn check_library(path: &Path, bytes: &[u8]) -> Result<(), PackageError> {
+    let exported = elf::exported_functions(bytes).map_err(|e| PackageError::NotALibrary {
+        path: path.to_path_buf(),
+        why: e.0,
+    })?;
+    let exported: std::collections::HashSet<&str> = exported.iter().map(String::as_str).collect();
+    let missing: Vec<&'static str> = FMI2_CS_FUNCTIONS
+        .iter()
+        .copied()
+        .filter(|f| !exported.contains(f))
+        .collect();
+    if missing.is_empty() {
+        Ok(())
+    } else {
+        Err(PackageError::MissingFunctions {
+            path: path.to_path_buf(),
+            missing,
+        })
+    }
+}
+
+/// Contents of `resources/sstruct.cfg` for `n` links: one line `links = N`.
+pub fn resource_cfg(n: usize) -> String {
+    format!("links = {n}\n")
+}
+
+/// Escapes text for HTML.
+fn html(s: &str) -> String {
+    quick_xml::escape::escape(s).into_owned()
+}
+
+/// `documentation/index.html` for `n` links: the model, its sign conventions, the joint
+/// numbering, and a table of every variable generated from the same table as the XML.
+pub fn documentation_html(n: usize) -> String {
+    documentation(n, &description::guid(n))
+}
+
+fn documentation(n: usize, guid: &str) -> String {
+    let table = Table::new(n);
+    let defaults = Params::defaults(n);
+    let mut s = String::with_capacity(2048 + 260 * table.len());
+    let version = env!("CARGO_PKG_VERSION");
+    s.push_str(&format!(
+        r#"<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<title>sstruct {version}: preloaded {n}-link S-structure (FMI 2.0 Co-Simulation)</title>
+<style>
+body {{ font-family: sans-serif; max-width: 70em; margin: 1em auto; padding: 0 1em; }}
+table {{ border-collapse: collapse; font-size: 0.9em; }}
+td, th {{ border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: left; vertical-align: top; }}
+code {{ background: #f4f4f4; }}
+</style>
+</head>
+<body>
+<h1>sstruct {version}: preloaded {n}-link S-structure</h1>
+<p>{summary}</p>
+<p>FMI 2.0 Co-Simulation, <code>modelIdentifier="{MODEL_IDENTIFIER}"</code>, N = {n} links,
+GUID <code>{guid}</code>, {count} variables. The structure size N is fixed when the FMU is packaged
+(<code>resources/{RESOURCE_FILE}</code>); package another size with
+<code>cargo run --release --bin sstruct-fmu -- --links N --out PATH</code>.</p>
+
+<h2>Model</h2>
+<p>N rigid links of length <code>l</code>, mass <code>m</code> and inertia <code>J</code> in series,
+joined by N&#8722;1 preloaded joints with the torque law (Eq. 1, corrected)
+<code>M_i(&#945;) = (2 M0_i/&#960;) atan(f_i &#945;) + k_i &#945;</code> and viscous damping
+<code>c0</code>. The left end sits on two ground springs (Eq. 15): <code>k_gnd_l</code> on its height
+<code>y_l</code>, <code>k_gnd_r</code> on the first link's angle. Gravity <code>g</code> acts in &#8722;y on
+every barycenter. Small-angle kinematics (Eq. 6, 12); horizontal motion is neglected. The equation
+of motion is Eq. 13, integrated with fixed-step RK4: every communication step H is split into
+<code>ceil(H/h_int)</code> equal substeps and lands exactly on the communication point; inputs are
+held over the step. By default the beam starts at its static equilibrium under gravity and the
+start values of the inputs (<code>init_static = true</code>). An optional built-in impactor
+(<code>impactor = true</code>, Eq. 14) drops the mass <code>m_d</code> on a pull-only cable from the
+tip, the paper's test rig.</p>
+
+<h2>Sign conventions</h2>
+<ul>
+<li>y points up; heights and vertical velocities are positive upwards.</li>
+<li>All angles (<code>theta[k]</code>, <code>alpha[i]</code>, <code>theta_tip</code>) are positive
+counter-clockwise; <code>alpha[i] = theta[i+1] &#8722; theta[i]</code>.</li>
+<li>Input <code>T_r &gt; 0</code> pushes the tip <b>down</b> (&#8722;y): its potential is
+<code>+T_r y_tip</code> (paper Eq. 4).</li>
+<li>Input <code>M_r &gt; 0</code> turns the last link <b>clockwise</b>: its potential is
+<code>+M_r theta_tip</code> (paper Eq. 4).</li>
+<li>Joint torque <code>M[i]</code> has the sign of <code>alpha[i]</code>; the cable force
+<code>F_d &#8805; 0</code> pulls the tip down.</li>
+<li>SI units throughout; angles are displayed in degrees (<code>displayUnit="deg"</code>).</li>
+</ul>
+
+<h2>Joint numbering</h2>
+<p>Link 1 is at the grounded (left) end, link N carries the free tip. Joint i sits between link i
+and link i+1, so joint 1 is at the clamp. The paper's Table 1 numbers its joints from the free
+end; in this FMU's order the default preloads of the 6-link prototype are therefore
+<code>M0 = (2.72, 1.91, 1.32, 0.80, 0.39) N m</code>: with this numbering every joint yields at about
+the same tip load (&#8776; 3 N), the paper's &#8776; 1.5 % small-angle error and its
+<code>&#945; &lt; 0.2 rad</code> bound hold, and the impactor's cable goes slack over the interval the
+paper singles out (t = 0.65&#8211;0.85 s). For N &#8800; 6 the default preloads follow the same design
+rule: every joint yields at the tip load T* = 2.977 N, gravity included.</p>
+
+<h2>Variables</h2>
+<table>
+<tr><th>name</th><th>value reference</th><th>type</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>
+"#,
+        summary = html(&description::model_summary(n)),
+        count = table.len(),
+    ));
+    for v in table.iter() {
+        let f = v.family;
+        let start = description::start_attribute(&v, &defaults).unwrap_or_default();
+        s.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            html(&v.name()),
+            v.vr,
+            description::type_name(f.ty),
+            description::causality_name(f.causality),
+            description::variability_name(f.variability),
+            html(f.unit.map_or("", |u| u.name())),
+            html(&start),
+            html(&v.description()),
+        ));
+    }
+    s.push_str("</table>\n</body>\n</html>\n");
+    s
+}
+
+/// Writes the FMU for `n` links to `out_path`, shipping the shared library `lib_path` (the
+/// crate's `libsstruct.so`) as `binaries/linux64/sstruct.so`. Checks `n` first (before building
+/// anything), then that the library is an x86-64 ELF shared object exporting all 34 FMI 2.0 CS
+/// functions. Writes a temporary file beside `out_path` and renames it, so a failed run never
+/// leaves a half-written FMU. Creates the parent directory if needed.
+pub fn write_fmu(n: usize, lib_path: &Path, out_path: &Path) -> Result<FmuSummary, PackageError> {
+    let n = description::check_fmu_links(n as u64)?;
+    let io_err = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| PackageError::Io { path, source }
+    };
+    let lib = std::fs::read(lib_path).map_err(io_err(lib_path))?;
+    check_library(lib_path, &lib)?;
+
+    let xml = description::model_description(n);
+    let guid = description::guid(n);
+    let docs = documentation(n, &guid);
+    let cfg = resource_cfg(n);
+    let files: [(String, &[u8], u32); 4] = [
+        ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
+        (binary_entry(), &lib, 0o755),
+        ("documentation/index.html".into(), docs.as_bytes(), 0o644),
+        (format!("resources/{RESOURCE_FILE}"), cfg.as_bytes(), 0o644),
+    ];
+    if let Some(dir) = out_path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(io_err(dir))?;
+    }
+    let tmp = out_path.with_extension("fmu.partial");
+    let result = (|| -> Result<u64, PackageError> {
+        let file = std::fs::File::create(&tmp).map_err(io_err(&tmp))?;
+        let mut zip = zip::ZipWriter::new(io::BufWriter::new(file));
+        for (name, data, mode) in &files {
+            debug_assert!(!name.contains('\\') && !name.starts_with(['/', '.']));
+            let options = SimpleFileOptions::default()
+                .compression_method(CompressionMethod::Deflated)
+                .unix_permissions(*mode);
+            zip.start_file(name.as_str(), options)
+                .map_err(|e| PackageError::Io {
+                    path: tmp.clone(),
+                    source: io::Error::other(e),
+                })?;
+            zip.write_all(data).map_err(io_err(&tmp))?;
+        }
+        let mut w = zip.finish().map_err(|e| PackageError::Io {
+            path: tmp.clone(),
+            source: io::Error::other(e),
+        })?;
+        w.flush().map_err(io_err(&tmp))?;
+        drop(w);
+        std::fs::rename(&tmp, out_path).map_err(io_err(out_path))?;
+        Ok(std::fs::metadata(out_path).map_err(io_err(out_path))?.len())
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    Ok(FmuSummary {
+        links: n,
+        guid,
+        entries: files.iter().map(|(name, _, _)| name.clone()).collect(),
+        description_bytes: xml.len(),
+        fmu_bytes: result?,
+    })
+}
