@@ -1,0 +1,461 @@
+//! The generated modelDescription.xml, read back as an importer reads it: structure, names,
+//! ModelStructure, start values, units, GUID, and the committed copy.
+
+mod common;
+
+use common::xml::{parse, Element};
+use sstruct::description::{self, guid, model_description, Fnv1a128};
+use sstruct::model::params::Params;
+use sstruct::variables::{start_value, Causality, Initial, Table, Unit, Var};
+use std::collections::{HashMap, HashSet};
+
+const SIZES: [usize; 4] = [2, 3, 6, 50];
+
+fn variables(root: &Element) -> Vec<&Element> {
+    root.child("ModelVariables")
+        .expect("ModelVariables")
+        .all("ScalarVariable")
+        .collect()
+}
+
+/// Child elements of the root, in the order the FMI 2.0 XSD requires (a sequence).
+#[test]
+fn root_attributes_and_element_order_follow_the_xsd() {
+    let order = [
+        "ModelExchange",
+        "CoSimulation",
+        "UnitDefinitions",
+        "TypeDefinitions",
+        "LogCategories",
+        "DefaultExperiment",
+        "VendorAnnotations",
+        "ModelVariables",
+        "ModelStructure",
+    ];
+    for n in SIZES {
+        let root = parse(&model_description(n));
+        assert_eq!(root.name, "fmiModelDescription");
+        assert_eq!(root.attr("fmiVersion"), Some("2.0"));
+        assert_eq!(root.attr("modelName"), Some("sstruct"));
+        assert_eq!(root.attr("variableNamingConvention"), Some("structured"));
+        assert_eq!(root.attr("numberOfEventIndicators"), Some("0"));
+        assert_eq!(root.attr("guid"), Some(guid(n).as_str()));
+        assert!(root.attr("generationDateAndTime").is_none());
+        let positions: Vec<usize> = root
+            .children
+            .iter()
+            .map(|c| {
+                order
+                    .iter()
+                    .position(|o| *o == c.name)
+                    .unwrap_or_else(|| panic!("element {} not in the schema", c.name))
+            })
+            .collect();
+        assert!(positions.windows(2).all(|w| w[0] < w[1]), "{positions:?}");
+        assert!(root.child("ModelExchange").is_none(), "CS only");
+        let cs = root.child("CoSimulation").unwrap();
+        for (k, v) in [
+            ("modelIdentifier", "sstruct"),
+            ("canHandleVariableCommunicationStepSize", "true"),
+            ("canGetAndSetFMUstate", "true"),
+            ("canSerializeFMUstate", "true"),
+            ("canNotUseMemoryManagementFunctions", "true"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canInterpolateInputs", "false"),
+            ("maxOutputDerivativeOrder", "0"),
+            ("providesDirectionalDerivative", "false"),
+            ("needsExecutionTool", "false"),
+        ] {
+            assert_eq!(cs.attr(k), Some(v), "{k}");
+        }
+        let de = root.child("DefaultExperiment").unwrap();
+        let num = |k| de.attr(k).unwrap().parse::<f64>().unwrap();
+        assert_eq!(
+            (num("startTime"), num("stopTime"), num("stepSize")),
+            (0.0, 1.0, 1e-3)
+        );
+        // no empty containers (pain point 6)
+        for c in &root.children {
+            if !["CoSimulation", "DefaultExperiment"].contains(&c.name.as_str()) {
+                assert!(!c.children.is_empty(), "empty <{}>", c.name);
+            }
+            for g in &c.children {
+                if ["Outputs", "InitialUnknowns", "Derivatives"].contains(&g.name.as_str()) {
+                    assert!(!g.children.is_empty(), "empty <{}>", g.name);
+                }
+            }
+        }
+    }
+}
+
+/// `structured` naming: identifier `[a-zA-Z_][a-zA-Z0-9_]*` with an optional `[unsigned]`
+/// (the subset of the FMI 2.0 grammar our names use; FMPy's Lark grammar is the full check).
+fn structured_legal(name: &str) -> bool {
+    let (base, index) = match name.find('[') {
+        Some(i) => match name[i + 1..].strip_suffix(']') {
+            Some(idx) => (&name[..i], Some(idx)),
+            None => return false,
+        },
+        None => (name, None),
+    };
+    let mut chars = base.chars();
+    let first_ok = chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_');
+    first_ok
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && index.map_or(true, |i| {
+            !i.is_empty() && i.bytes().all(|b| b.is_ascii_digit())
+        })
+}
+
+#[test]
+fn every_table_variable_is_listed_once_in_value_reference_order() {
+    for n in SIZES {
+        let table = Table::new(n);
+        let root = parse(&model_description(n));
+        let vars = variables(&root);
+        assert_eq!(vars.len(), table.len());
+        let mut names = HashSet::new();
+        for (sv, v) in vars.iter().zip(table.iter()) {
+            let name = sv.attr("name").unwrap();
+            assert_eq!(name, v.name());
+            assert!(structured_legal(name), "{name}");
+            assert!(names.insert(name.to_string()), "duplicate {name}");
+            assert_eq!(sv.attr("valueReference"), Some(v.vr.to_string().as_str()));
+            assert_eq!(sv.attr("description"), Some(v.description().as_str()));
+            assert!(!v.description().contains("{i}"));
+        }
+        assert!(
+            structured_legal("theta[12]") && !structured_legal("1x") && !structured_legal("a[]")
+        );
+    }
+}
+
+/// The legal (causality, variability, initial) table of FMI 2.0 (FMPy `validation.py`), with
+/// the default `initial` filled in where the attribute is omitted.
+#[test]
+fn causality_variability_initial_and_start_values_are_legal() {
+    let legal: HashSet<(&str, &str, Option<&str>)> = [
+        ("parameter", "fixed", Some("exact")),
+        ("parameter", "tunable", Some("exact")),
+        ("calculatedParameter", "fixed", Some("calculated")),
+        ("calculatedParameter", "fixed", Some("approx")),
+        ("calculatedParameter", "tunable", Some("calculated")),
+        ("calculatedParameter", "tunable", Some("approx")),
+        ("input", "discrete", Some("exact")),
+        ("input", "continuous", Some("exact")),
+        ("output", "constant", Some("exact")),
+        ("output", "discrete", Some("calculated")),
+        ("output", "discrete", Some("exact")),
+        ("output", "discrete", Some("approx")),
+        ("output", "continuous", Some("calculated")),
+        ("output", "continuous", Some("exact")),
+        ("output", "continuous", Some("approx")),
+        ("local", "constant", Some("exact")),
+        ("independent", "continuous", None),
+    ]
+    .into_iter()
+    .collect();
+    for n in SIZES {
+        let root = parse(&model_description(n));
+        let mut independent = 0;
+        for sv in variables(&root) {
+            let name = sv.attr("name").unwrap();
+            let c = sv.attr("causality").unwrap_or("local");
+            let v = sv.attr("variability").unwrap_or("continuous");
+            let initial = sv.attr("initial").or(match (c, v) {
+                ("input", _) | (_, "constant") | ("parameter", _) => Some("exact"),
+                ("independent", _) => None,
+                _ => Some("calculated"),
+            });
+            assert!(
+                legal.contains(&(c, v, initial)),
+                "{name}: {c} {v} {initial:?}"
+            );
+            assert_eq!(sv.children.len(), 1, "{name}: one type element");
+            let ty = &sv.children[0];
+            if v == "continuous" {
+                assert_eq!(ty.name, "Real", "{name}: only Reals are continuous");
+            }
+            let start = ty.attr("start");
+            let needs_start = matches!(initial, Some("exact") | Some("approx")) || c == "input";
+            assert_eq!(start.is_some(), needs_start, "{name}: start {start:?}");
+            if c == "independent" {
+                independent += 1;
+                assert_eq!(ty.name, "Real");
+            }
+        }
+        assert_eq!(independent, 1, "exactly one independent variable");
+    }
+}
+
+#[test]
+fn start_values_round_trip_exactly() {
+    for n in SIZES {
+        let table = Table::new(n);
+        let defaults = Params::defaults(n);
+        let root = parse(&model_description(n));
+        let mut checked = 0;
+        for (sv, v) in variables(&root).into_iter().zip(table.iter()) {
+            let ty = &sv.children[0];
+            let Some(text) = ty.attr("start") else {
+                assert!(start_value(&v, &defaults).is_none());
+                continue;
+            };
+            let expected = start_value(&v, &defaults).expect("start written from the table");
+            let got = match ty.name.as_str() {
+                "Real" => text.parse::<f64>().unwrap(),
+                "Integer" => text.parse::<i64>().unwrap() as f64,
+                "Boolean" => match text {
+                    "true" => 1.0,
+                    "false" => 0.0,
+                    other => panic!("boolean start {other}"),
+                },
+                other => panic!("type {other}"),
+            };
+            assert_eq!(got.to_bits(), expected.to_bits(), "{}: {text}", v.name());
+            checked += 1;
+        }
+        assert!(checked > 20);
+        // M0 has long decimals for N ≠ 6 (the design rule), f everywhere: both survive
+        if n != 6 {
+            let m0 = table.by_name("M0[1]").unwrap();
+            assert_ne!(defaults.m0[0], (defaults.m0[0] as f32) as f64);
+            assert!(start_value(&m0, &defaults).is_some());
+        }
+    }
+}
+
+#[test]
+fn units_and_declared_types_are_all_defined() {
+    for n in SIZES {
+        let root = parse(&model_description(n));
+        let units: HashMap<&str, &Element> = root
+            .child("UnitDefinitions")
+            .unwrap()
+            .all("Unit")
+            .map(|u| (u.attr("name").unwrap(), u))
+            .collect();
+        let types: HashMap<&str, &Element> = root
+            .child("TypeDefinitions")
+            .unwrap()
+            .all("SimpleType")
+            .map(|t| (t.attr("name").unwrap(), t.child("Real").unwrap()))
+            .collect();
+        for u in Unit::ALL {
+            if let Some(def) = units.get(u.name()) {
+                let base = def.child("BaseUnit").expect("BaseUnit");
+                let e = |k| base.attr(k).map_or(0, |v| v.parse::<i32>().unwrap());
+                assert_eq!(
+                    (e("kg"), e("m"), e("s"), e("rad")),
+                    u.exponents(),
+                    "{}",
+                    u.name()
+                );
+                if let Some((d, factor)) = u.display() {
+                    let du = def
+                        .all("DisplayUnit")
+                        .find(|x| x.attr("name") == Some(d))
+                        .unwrap();
+                    assert_eq!(du.attr("factor").unwrap().parse::<f64>().unwrap(), factor);
+                }
+            }
+        }
+        assert_eq!(
+            units["rad"].child("DisplayUnit").unwrap().attr("factor"),
+            Some("57.29577951308232")
+        );
+        let mut used_types = HashSet::new();
+        for (name, real) in &types {
+            let unit = real.attr("unit").unwrap();
+            assert!(
+                units.contains_key(unit),
+                "type {name}: unit {unit} undefined"
+            );
+            if let Some(d) = real.attr("displayUnit") {
+                assert!(
+                    units[unit]
+                        .all("DisplayUnit")
+                        .any(|x| x.attr("name") == Some(d)),
+                    "{name}: display unit {d}"
+                );
+            }
+        }
+        for sv in variables(&root) {
+            let ty = &sv.children[0];
+            if ty.name != "Real" {
+                continue;
+            }
+            let dt = ty
+                .attr("declaredType")
+                .expect("every Real has a declared type");
+            used_types.insert(dt);
+            let real = types
+                .get(dt)
+                .unwrap_or_else(|| panic!("type {dt} undefined"));
+            let unit = ty.attr("unit").or(real.attr("unit")).unwrap();
+            assert_eq!(real.attr("unit"), Some(unit));
+            assert!(units.contains_key(unit));
+        }
+        // no unused definitions either
+        assert_eq!(used_types.len(), types.len());
+        assert_eq!(units.len(), types.len());
+    }
+}
+
+#[test]
+fn model_structure_points_at_the_right_variables_with_real_dependencies() {
+    for n in SIZES {
+        let table = Table::new(n);
+        let root = parse(&model_description(n));
+        let vars = variables(&root);
+        let index_of = |name: &str| {
+            1 + vars
+                .iter()
+                .position(|sv| sv.attr("name") == Some(name))
+                .unwrap()
+        };
+        let ms = root.child("ModelStructure").unwrap();
+        assert!(
+            ms.child("Derivatives").is_none(),
+            "CS without exposed states"
+        );
+        let unknowns = |tag| -> Vec<(usize, Option<String>)> {
+            ms.child(tag)
+                .unwrap()
+                .all("Unknown")
+                .map(|u| {
+                    (
+                        u.attr("index").unwrap().parse().unwrap(),
+                        u.attr("dependencies").map(str::to_string),
+                    )
+                })
+                .collect()
+        };
+        let outputs = unknowns("Outputs");
+        // exactly the outputs, in ModelVariables order, each index at an output
+        let expected: Vec<usize> = vars
+            .iter()
+            .enumerate()
+            .filter(|(_, sv)| sv.attr("causality") == Some("output"))
+            .map(|(i, _)| i + 1)
+            .collect();
+        assert_eq!(outputs.iter().map(|o| o.0).collect::<Vec<_>>(), expected);
+        let inputs = format!("{} {}", index_of("T_r"), index_of("M_r"));
+        for (i, deps) in &outputs {
+            let v = table.by_vr((*i - 1) as u32).unwrap();
+            assert_eq!(vars[i - 1].attr("name").unwrap(), v.name());
+            let deps = deps
+                .as_deref()
+                .expect("every output states its dependencies");
+            if v.family.var == Var::ATip {
+                assert_eq!(deps, inputs, "a_tip has direct feedthrough of T_r and M_r");
+            } else {
+                assert_eq!(deps, "", "{} depends on the state only", v.name());
+            }
+            for d in deps.split_whitespace() {
+                let d: usize = d.parse().unwrap();
+                assert_eq!(vars[d - 1].attr("causality"), Some("input"));
+            }
+        }
+        // InitialUnknowns = FMPy's rule (validation.py): outputs with initial approx or
+        // calculated, plus calculated parameters; no derivatives (none declared)
+        let initial = unknowns("InitialUnknowns");
+        let expected: Vec<usize> = vars
+            .iter()
+            .enumerate()
+            .filter(|(_, sv)| {
+                let c = sv.attr("causality");
+                let init = sv.attr("initial").unwrap_or("calculated");
+                (c == Some("output") && (init == "approx" || init == "calculated"))
+                    || c == Some("calculatedParameter")
+            })
+            .map(|(i, _)| i + 1)
+            .collect();
+        assert_eq!(initial.iter().map(|u| u.0).collect::<Vec<_>>(), expected);
+        // and the table agrees
+        for (i, _) in &initial {
+            let f = table.by_vr((*i - 1) as u32).unwrap().family;
+            assert!(
+                f.causality == Causality::CalculatedParameter
+                    || f.initial == Some(Initial::Calculated)
+            );
+        }
+        assert!(initial.iter().any(|u| u.0 == index_of("h_stable")));
+        assert!(
+            !initial.iter().any(|u| u.0 == index_of("N")),
+            "constant output"
+        );
+    }
+}
+
+#[test]
+fn guid_is_the_hash_of_the_description_without_it() {
+    for n in SIZES {
+        let xml = model_description(n);
+        let g = guid(n);
+        let attr = format!(" guid=\"{g}\"");
+        assert_eq!(xml.matches(&attr).count(), 1);
+        let without = xml.replacen(&attr, "", 1);
+        let mut h = Fnv1a128::new();
+        h.update(without.as_bytes());
+        let hex = format!("{:032x}", h.finish());
+        let expected = format!(
+            "{{{}-{}-{}-{}-{}}}",
+            &hex[..8],
+            &hex[8..12],
+            &hex[12..16],
+            &hex[16..20],
+            &hex[20..]
+        );
+        assert_eq!(g, expected);
+    }
+}
+
+#[test]
+fn guid_and_description_are_deterministic_and_differ_between_sizes() {
+    let guids: Vec<String> = (2..=40).map(guid).collect();
+    let unique: HashSet<&String> = guids.iter().collect();
+    assert_eq!(unique.len(), guids.len());
+    for n in [2, 6, 50] {
+        assert_eq!(guid(n), guid(n));
+        assert_eq!(model_description(n), model_description(n));
+    }
+    let g = guid(6);
+    assert_eq!(g.len(), 38);
+    assert!(g.starts_with('{') && g.ends_with('}'));
+}
+
+#[test]
+fn links_out_of_range_are_refused() {
+    assert!(description::check_fmu_links(1).is_err());
+    assert!(description::check_fmu_links(0).is_err());
+    assert!(description::check_fmu_links(description::MAX_FMU_LINKS as u64 + 1).is_err());
+    assert!(description::check_fmu_links(u64::MAX).is_err());
+}
+
+/// The committed `modelDescription/modelDescription.xml` is the generator's output for N = 6.
+#[test]
+fn committed_model_description_is_up_to_date() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/modelDescription/modelDescription.xml"
+    );
+    let committed = std::fs::read_to_string(path).unwrap_or_default();
+    let generated = model_description(6);
+    if committed != generated {
+        let first = committed
+            .lines()
+            .zip(generated.lines())
+            .position(|(a, b)| a != b)
+            .unwrap_or_else(|| committed.lines().count().min(generated.lines().count()));
+        panic!(
+            "{path} is out of date (first difference at line {}:\n  committed: {:?}\n  generated: {:?})\n\
+             regenerate it with:\n  cargo run --bin sstruct-fmu -- --xml --out modelDescription/modelDescription.xml",
+            first + 1,
+            committed.lines().nth(first).unwrap_or("<end of file>"),
+            generated.lines().nth(first).unwrap_or("<end of file>"),
+        );
+    }
+}

@@ -1,0 +1,261 @@
+//! The `.fmu` archive and the `sstruct-fmu` command: zip layout, contents, the library check
+//! (against a real C compiler's shared objects and binutils' `nm`), and the error messages.
+
+use sstruct::description::{self, model_description};
+use sstruct::package::{self, elf, PackageError, FMI2_CS_FUNCTIONS};
+use std::collections::BTreeSet;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// A fresh directory for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sstruct-package-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Compiles a C shared library with the system compiler; `body` is the C source.
+fn c_library(dir: &Path, body: &str) -> PathBuf {
+    let src = dir.join("lib.c");
+    let lib = dir.join("libsstruct.so");
+    std::fs::write(&src, body).unwrap();
+    let out = Command::new("cc")
+        .args(["-shared", "-fPIC", "-O0", "-o"])
+        .arg(&lib)
+        .arg(&src)
+        .output()
+        .expect("a C compiler (cc) is needed for the packaging tests");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    lib
+}
+
+/// A shared library exporting `names` as functions (the packager checks symbols, not behaviour;
+/// the FMU that runs is tested with the real library in tests/python).
+fn exporting(dir: &Path, names: &[&str]) -> PathBuf {
+    let body: String = names
+        .iter()
+        .map(|n| format!("void {n}(void) {{}}\n"))
+        .collect();
+    c_library(dir, &body)
+}
+
+#[test]
+fn elf_reader_agrees_with_nm() {
+    let dir = scratch("nm");
+    let lib = c_library(
+        &dir,
+        r#"
+        #include <stdio.h>
+        void fmi2Instantiate(void) { puts("x"); }
+        __attribute__((weak)) void weak_one(void) {}
+        __attribute__((visibility("hidden"))) void hidden_one(void) {}
+        __attribute__((visibility("protected"))) void protected_one(void) {}
+        static void static_one(void) {}
+        void (*keep)(void) = static_one;
+        int exported_data = 3;
+        "#,
+    );
+    let ours: BTreeSet<String> = elf::exported_functions(&std::fs::read(&lib).unwrap())
+        .unwrap()
+        .into_iter()
+        .collect();
+    let nm = Command::new("nm")
+        .args(["-D", "--defined-only"])
+        .arg(&lib)
+        .output()
+        .expect("binutils nm");
+    assert!(nm.status.success());
+    // function symbols are T (text) or W (weak); data (D/B) and hidden ones are not functions
+    // the loader exports
+    let theirs: BTreeSet<String> = String::from_utf8_lossy(&nm.stdout)
+        .lines()
+        .filter_map(|l| {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            (f.len() == 3 && (f[1] == "T" || f[1] == "W")).then(|| f[2].to_string())
+        })
+        .collect();
+    assert_eq!(ours, theirs);
+    for expected in ["fmi2Instantiate", "weak_one", "protected_one"] {
+        assert!(ours.contains(expected), "{expected}");
+    }
+    for absent in ["hidden_one", "static_one", "exported_data", "puts"] {
+        assert!(!ours.contains(absent), "{absent}");
+    }
+}
+
+#[test]
+fn a_library_without_the_fmi_functions_is_refused_with_their_names() {
+    let dir = scratch("missing");
+    let lib = exporting(&dir, &["fmi2Instantiate", "fmi2DoStep"]);
+    let out = dir.join("x.fmu");
+    match package::write_fmu(6, &lib, &out) {
+        Err(PackageError::MissingFunctions { missing, .. }) => {
+            assert_eq!(missing.len(), 32);
+            assert!(!missing.contains(&"fmi2Instantiate"));
+            assert!(missing.contains(&"fmi2GetDirectionalDerivative"));
+        }
+        other => panic!("expected MissingFunctions, got {other:?}"),
+    }
+    assert!(!out.exists(), "no FMU written");
+    assert!(!dir.join("x.fmu.partial").exists());
+}
+
+#[test]
+fn a_file_that_is_not_a_shared_library_is_refused() {
+    let dir = scratch("notelf");
+    let fake = dir.join("libsstruct.so");
+    std::fs::write(&fake, b"#!/bin/sh\necho not a library\n").unwrap();
+    let err = package::write_fmu(6, &fake, &dir.join("x.fmu")).unwrap_err();
+    assert!(matches!(err, PackageError::NotALibrary { .. }), "{err}");
+    // an executable is ELF but the check still reads it without panicking
+    let err = package::write_fmu(
+        6,
+        Path::new("/nonexistent/libsstruct.so"),
+        &dir.join("x.fmu"),
+    )
+    .unwrap_err();
+    assert!(matches!(err, PackageError::Io { .. }), "{err}");
+}
+
+#[test]
+fn sizes_out_of_range_are_refused_before_the_library_is_read() {
+    let missing = Path::new("/nonexistent/libsstruct.so");
+    for n in [0, 1, description::MAX_FMU_LINKS + 1, usize::MAX] {
+        let err = package::write_fmu(n, missing, Path::new("/nonexistent/x.fmu")).unwrap_err();
+        assert!(matches!(err, PackageError::Links(_)), "{n}: {err}");
+    }
+}
+
+#[test]
+fn the_archive_has_the_fmi_layout_and_the_generated_contents() {
+    let dir = scratch("layout");
+    let lib = exporting(&dir, &FMI2_CS_FUNCTIONS);
+    for n in [2, 6, 50] {
+        let out = dir.join(format!("nested/dir/sstruct{n}.fmu"));
+        let summary = package::write_fmu(n, &lib, &out).unwrap();
+        assert_eq!(summary.links, n);
+        assert_eq!(summary.guid, description::guid(n));
+        let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
+        let names: Vec<String> = (0..zip.len())
+            .map(|i| zip.by_index(i).unwrap().name().unwrap().to_string())
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "modelDescription.xml",
+                "binaries/linux64/sstruct.so",
+                "documentation/index.html",
+                "resources/sstruct.cfg"
+            ]
+        );
+        assert_eq!(names, summary.entries);
+        for name in &names {
+            // FMPy and fmusim reject backslashes, leading '/' or '.'
+            assert!(
+                !name.contains('\\') && !name.starts_with(['/', '.']),
+                "{name}"
+            );
+        }
+        let read = |zip: &mut zip::ZipArchive<std::fs::File>, name: &str| {
+            let mut v = Vec::new();
+            zip.by_name(name).unwrap().read_to_end(&mut v).unwrap();
+            v
+        };
+        let xml = read(&mut zip, "modelDescription.xml");
+        assert_eq!(String::from_utf8(xml).unwrap(), model_description(n));
+        assert_eq!(
+            read(&mut zip, "binaries/linux64/sstruct.so"),
+            std::fs::read(&lib).unwrap()
+        );
+        assert_eq!(
+            zip.by_name("binaries/linux64/sstruct.so")
+                .unwrap()
+                .unix_mode()
+                .map(|m| m & 0o777),
+            Some(0o755)
+        );
+        assert_eq!(
+            String::from_utf8(read(&mut zip, "resources/sstruct.cfg")).unwrap(),
+            format!("links = {n}\n")
+        );
+        let html = String::from_utf8(read(&mut zip, "documentation/index.html")).unwrap();
+        let table = sstruct::variables::Table::new(n);
+        for v in table.iter() {
+            let cell = format!("<tr><td><code>{}</code></td><td>{}</td>", v.name(), v.vr);
+            assert!(html.contains(&cell), "documentation lacks {}", v.name());
+        }
+        assert_eq!(html.matches("<tr><td><code>").count(), table.len());
+        assert!(html.contains(&description::guid(n)));
+        assert!(html.contains("Sign conventions") && html.contains("Joint numbering"));
+        // writing the same FMU twice gives the same bytes (no timestamps)
+        let again = dir.join("again.fmu");
+        package::write_fmu(n, &lib, &again).unwrap();
+        assert_eq!(std::fs::read(&out).unwrap(), std::fs::read(&again).unwrap());
+    }
+}
+
+fn sstruct_fmu(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_sstruct-fmu"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn the_command_refuses_bad_sizes_and_a_missing_library_clearly() {
+    let (ok, _, err) = sstruct_fmu(&["--links", "1000000000", "--out", "/nonexistent/x.fmu"]);
+    assert!(
+        !ok && err.contains("too many") && err.contains("10000"),
+        "{err}"
+    );
+    let (ok, _, err) = sstruct_fmu(&["--links", "1", "--out", "/nonexistent/x.fmu"]);
+    assert!(!ok && err.contains("too few"), "{err}");
+    let (ok, _, err) = sstruct_fmu(&["--links", "six"]);
+    assert!(!ok && err.contains("whole number"), "{err}");
+    let (ok, _, err) = sstruct_fmu(&["--frobnicate"]);
+    assert!(!ok && err.contains("unknown argument"), "{err}");
+    let (ok, _, err) = sstruct_fmu(&["--lib", "/nonexistent/libsstruct.so", "--out", "/tmp/x.fmu"]);
+    assert!(!ok && err.contains("cargo build --release"), "{err}");
+}
+
+#[test]
+fn the_command_writes_an_fmu_and_prints_the_description() {
+    let (ok, xml, err) = sstruct_fmu(&["--xml"]);
+    assert!(ok, "{err}");
+    assert_eq!(xml, model_description(6));
+    let (ok, xml, err) = sstruct_fmu(&["--xml", "--links", "3"]);
+    assert!(ok, "{err}");
+    assert_eq!(xml, model_description(3));
+
+    let dir = scratch("cli");
+    let lib = exporting(&dir, &FMI2_CS_FUNCTIONS);
+    let out = dir.join("beam.fmu");
+    let (ok, msg, err) = sstruct_fmu(&[
+        "--links",
+        "4",
+        "--lib",
+        lib.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(msg.contains(&description::guid(4)), "{msg}");
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
+    let mut cfg = String::new();
+    zip.by_name("resources/sstruct.cfg")
+        .unwrap()
+        .read_to_string(&mut cfg)
+        .unwrap();
+    assert_eq!(cfg, "links = 4\n");
+}
