@@ -84,7 +84,11 @@ fn dense_and_chain_accelerations_agree_for_random_states() {
                 },
             );
             let q_on = chain_q_ddot(&chain, &x, loads);
-            let diff: Vec<f64> = q_on.iter().zip(q_dense.iter()).map(|(a, b)| a - b).collect();
+            let diff: Vec<f64> = q_on
+                .iter()
+                .zip(q_dense.iter())
+                .map(|(a, b)| a - b)
+                .collect();
             let rel = norm2(&diff) / q_dense.norm();
             let tol = 4.0 * (n + 1) as f64 * f64::EPSILON * dense.cond_h();
             assert!(rel <= tol, "N = {n}: relative difference {rel:e} > {tol:e}");
@@ -104,8 +108,8 @@ fn dense_and_chain_accelerations_agree_for_random_states() {
 /// angles `theta_1`, `theta_2 = theta_1 + alpha_1`, tip `y_tip = y_l + 2l theta_1 + l alpha_1`.
 /// `T = ½ m (ẏ_1² + ẏ_2²) + ½ J (thetȧ_1² + thetȧ_2²)` gives
 /// `H = [[2m, 2ml, ml/2], [2ml, 5ml²/2 + 2J, 3ml²/4 + J], [ml/2, 3ml²/4 + J, ml²/4 + J]]`;
-/// `V = V_1(alpha_1) + ½ k_gnd_l y_l² + ½ k_gnd_r theta_1² + m g (y_1 + y_2) + T_r y_tip
-/// + M_r theta_2` and the damper `c0 alphȧ_1` give `Q_y = −k_gnd_l y_l − T_r − 2 m g`,
+/// `V = V_1(alpha_1) + ½ k_gnd_l y_l² + ½ k_gnd_r theta_1² + m g (y_1 + y_2) +
+/// T_r y_tip + M_r theta_2` and the damper `c0 alphȧ_1` give `Q_y = −k_gnd_l y_l − T_r − 2 m g`,
 /// `Q_theta = −k_gnd_r theta_1 − 2 l T_r − M_r − 2 m g l`,
 /// `Q_alpha = −M_1(alpha_1) − c0 alphȧ_1 − l T_r − M_r − m g l/2`, where `T_r` includes the
 /// cable force. Solved here by Cramer's rule.

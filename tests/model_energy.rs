@@ -27,7 +27,10 @@ fn paper_impact_run_conserves_energy_plus_dissipation() {
     let mut sim = Simulation::new(Params::paper_rig(), Loads::default(), 0.0).unwrap();
     let drift = balance_drift(&mut sim, 1.0);
     let e = sim.outputs().energies;
-    println!("damped rig: drift {drift:e} J, dissipated {} J", e.dissipated);
+    println!(
+        "damped rig: drift {drift:e} J, dissipated {} J",
+        e.dissipated
+    );
     // the test is not vacuous: most of the drop energy went into the dampers
     assert!(e.dissipated > 0.3, "dissipated only {} J", e.dissipated);
     assert!(drift <= 1e-8, "energy balance drifted by {drift:e} J");
@@ -52,15 +55,22 @@ fn undamped_impact_run_conserves_energy() {
     p.f = vec![636.6; p.joints()];
     let mut drift = Vec::new();
     for h_int in [1e-5, 5e-6] {
-        let mut sim = Simulation::new(Params { h_int, ..p.clone() }, Loads::default(), 0.0).unwrap();
+        let mut sim =
+            Simulation::new(Params { h_int, ..p.clone() }, Loads::default(), 0.0).unwrap();
         drift.push(balance_drift(&mut sim, 1.0));
         let e = sim.outputs().energies;
         assert_eq!(e.dissipated, 0.0);
         assert!(e.kinetic > 1e-3, "the beam must still be moving");
     }
-    println!("undamped rig: drift {:e} J at h = 1e-5 s, {:e} J at 5e-6 s", drift[0], drift[1]);
+    println!(
+        "undamped rig: drift {:e} J at h = 1e-5 s, {:e} J at 5e-6 s",
+        drift[0], drift[1]
+    );
     assert!(drift[1] <= 1e-6, "energy drifted by {:e} J", drift[1]);
-    assert!(drift[0] / drift[1] >= 16.0, "drift does not converge: {drift:?}");
+    assert!(
+        drift[0] / drift[1] >= 16.0,
+        "drift does not converge: {drift:?}"
+    );
 }
 
 /// Constant non-zero tip loads (beyond the yield load, so the beam moves far) applied as a step to a beam at rest under gravity: `W_ext` (the
@@ -79,8 +89,7 @@ fn external_work_of_constant_tip_loads_closes_the_balance() {
     let drift = balance_drift(&mut sim, 1.0);
     let o = sim.outputs();
     let w = o.energies.external_work;
-    let w_exact =
-        -loads.t_r * (o.y_tip - o0.y_tip) - loads.m_r * (o.theta_tip - o0.theta_tip);
+    let w_exact = -loads.t_r * (o.y_tip - o0.y_tip) - loads.m_r * (o.theta_tip - o0.theta_tip);
     println!("step load: W_ext = {w} J, exact {w_exact} J, drift {drift:e} J");
     // the loads did real work: without W_ext the balance would be off by this much
     assert!(w > 1e-3, "W_ext = {w} J");
@@ -95,9 +104,21 @@ fn external_work_of_constant_tip_loads_closes_the_balance() {
 fn static_equilibrium_is_at_rest() {
     for (p, loads) in [
         (Params::defaults(6), Loads::default()),
-        (Params::defaults(6), Loads { t_r: 4.0, m_r: 0.05 }),
+        (
+            Params::defaults(6),
+            Loads {
+                t_r: 4.0,
+                m_r: 0.05,
+            },
+        ),
         (Params::paper_rig(), Loads::default()),
-        (Params::defaults(11), Loads { t_r: -2.0, m_r: 0.0 }),
+        (
+            Params::defaults(11),
+            Loads {
+                t_r: -2.0,
+                m_r: 0.0,
+            },
+        ),
     ] {
         let mut p = p;
         // the rig's drop mass would fall onto the beam: hold it by starting the cable slack

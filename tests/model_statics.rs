@@ -94,7 +94,12 @@ fn alpha_at(chain: &Chain, i: usize, t_r: f64, m_r: f64) -> f64 {
 /// `≈ 1.6 k/(2 M0 f/pi)` each; the bound in load is their sum over the lever arm `d_i`.
 #[test]
 fn yield_loads_match_the_knee_of_the_newton_sweep() {
-    for (n, g, m_r) in [(6usize, 9.81, 0.0), (6, 0.0, 0.0), (6, 9.81, 0.2), (4, 9.81, -0.1)] {
+    for (n, g, m_r) in [
+        (6usize, 9.81, 0.0),
+        (6, 0.0, 0.0),
+        (6, 9.81, 0.2),
+        (4, 9.81, -0.1),
+    ] {
         let p = params(n, g);
         let chain = Chain::new(&p).unwrap();
         for y in yield_loads(&p, m_r) {
@@ -107,9 +112,9 @@ fn yield_loads_match_the_knee_of_the_newton_sweep() {
                 let t_of = |frac: f64| (side * frac * law.m0 - rest) / d;
                 let tangent = |t: f64| {
                     let dt = 1e-4 * law.m0 / d;
-                    let slope =
-                        (alpha_at(&chain, i, t + dt, m_r) - alpha_at(&chain, i, t - dt, m_r))
-                            / (2.0 * dt);
+                    let slope = (alpha_at(&chain, i, t + dt, m_r)
+                        - alpha_at(&chain, i, t - dt, m_r))
+                        / (2.0 * dt);
                     (alpha_at(&chain, i, t, m_r), slope)
                 };
                 let (ta, tb) = (t_of(0.5), t_of(1.5));
@@ -126,7 +131,10 @@ fn yield_loads_match_the_knee_of_the_newton_sweep() {
                 // and the knee is real: the slope grows by the ratio of the tangent stiffnesses
                 let ratio = sb / sa;
                 let expect = law.stiffness(aa) / law.stiffness(ab);
-                assert!((ratio / expect - 1.0).abs() < 0.05, "slope ratio {ratio} vs {expect}");
+                assert!(
+                    (ratio / expect - 1.0).abs() < 0.05,
+                    "slope ratio {ratio} vs {expect}"
+                );
                 if n == 6 && g > 0.0 && m_r == 0.0 {
                     println!(
                         "joint {i} side {side:+}: yield {t_yield:.4} N, knee {knee:.4} N, \
@@ -148,7 +156,13 @@ fn static_response_is_mirror_symmetric_without_gravity() {
         let chain = Chain::new(&params(n, 0.0)).unwrap();
         for (t_r, m_r) in [(0.3, 0.0), (2.0, 0.1), (5.0, -0.2), (12.0, 0.0)] {
             let (_, up) = newton_q(&chain, Loads { t_r, m_r });
-            let (_, down) = newton_q(&chain, Loads { t_r: -t_r, m_r: -m_r });
+            let (_, down) = newton_q(
+                &chain,
+                Loads {
+                    t_r: -t_r,
+                    m_r: -m_r,
+                },
+            );
             let mirror: Vec<f64> = down.iter().map(|v| -v).collect();
             let scale = up.iter().fold(0.0f64, |a, b| a.max(b.abs()));
             assert!(scale > 0.0);
@@ -174,21 +188,35 @@ fn dynamic_response_is_mirror_symmetric_without_gravity() {
         }
         traj
     };
-    let (up, down) = (run(loads), run(Loads { t_r: -7.0, m_r: -0.1 }));
+    let (up, down) = (
+        run(loads),
+        run(Loads {
+            t_r: -7.0,
+            m_r: -0.1,
+        }),
+    );
     let lay = Chain::new(&p).unwrap().layout();
     let mut max_tip = 0.0f64;
     for (a, b) in up.iter().zip(&down) {
         let motion = lay.y_m();
         let scale = a[..motion].iter().fold(0.0f64, |m, v| m.max(v.abs()));
         for k in 0..motion {
-            assert!((a[k] + b[k]).abs() <= 2.0 * EPS * scale, "state {k}: {} vs {}", a[k], b[k]);
+            assert!(
+                (a[k] + b[k]).abs() <= 2.0 * EPS * scale,
+                "state {k}: {} vs {}",
+                a[k],
+                b[k]
+            );
         }
         for k in [lay.e_diss(), lay.w_ext()] {
             assert!((a[k] - b[k]).abs() <= 2.0 * EPS * a[k].abs());
         }
         max_tip = max_tip.max(a[p.n].abs());
     }
-    assert!(max_tip > 0.05, "the beam must pass the knee (tip moved {max_tip} m)");
+    assert!(
+        max_tip > 0.05,
+        "the beam must pass the knee (tip moved {max_tip} m)"
+    );
 }
 
 /// Below the preload the beam is stiff, above it compliant (Fig. 11): the tip compliance

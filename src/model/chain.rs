@@ -368,45 +368,80 @@ impl Chain {
         }
     }
 
-    /// Largest stable RK4 step (s) for the stiffest mode, linearised at `alpha = 0` where every
-    /// joint is stiffest (`2 M0 f/pi + k`). The top eigenpair of `M⁻¹K` comes from power
-    /// iteration started on the zig-zag mode; the joint damping enters through its Rayleigh
-    /// quotient on that mode, and the step is the largest `h` with `|R(h lambda)| ≤ 1`, `R` the
-    /// RK4 stability polynomial.
+    /// Largest stable RK4 step (s) for the beam linearised where every joint is stiffest
+    /// (`alpha = 0`, tangent stiffness `2 M0 f/pi + k`), with the joint dampers, the ground
+    /// springs and, when the impactor is on, its taut cable.
+    ///
+    /// Every eigenvalue `lambda` of the linearised `M ẍ + S ẋ + K x = 0` solves
+    /// `lambda² + s lambda + w = 0` with the Rayleigh quotients `s = x*Sx/x*Mx` and
+    /// `w = x*Kx/x*Mx` of its own eigenvector, so `s ∈ [0, sigma_max]`, `w ∈ [0, omega2_max]`,
+    /// the top eigenvalues of `M⁻¹S` and `M⁻¹K` (power iteration). [`rk4_limit_bounded`] keeps
+    /// every root of that box inside the RK4 region. Because a joint's tangent stiffness is
+    /// largest at `alpha = 0`, the bound holds in every state. Both extremes matter: with the
+    /// default preloads the stiff joints' zig-zag mode limits the step; with small preloads the
+    /// overdamped joint modes (`lambda ≈ −sigma_max`) do.
     pub fn rk4_stability_limit(&self) -> f64 {
+        // The cable couples the tip and the drop mass; `k_d |x_tip − x_m|² ≤ 2 k_d (|x_tip|² +
+        // |x_m|²)` bounds its share by 2 k_d on the tip node or 2 k_d/m_d on the drop mass alone.
+        let (k_tip, c_tip, drop_mode) = match &self.impactor {
+            Some(imp) => (
+                2.0 * imp.k_d,
+                2.0 * imp.c_d,
+                (2.0 * imp.k_d / imp.m_d, 2.0 * imp.c_d / imp.m_d),
+            ),
+            None => (0.0, 0.0, (0.0, 0.0)),
+        };
+        let omega2 = self
+            .top_eigenvalue(|x, y| self.stiffness_times(x, k_tip, y))
+            .max(drop_mode.0);
+        let sigma = self
+            .top_eigenvalue(|x, y| self.damping_times(x, c_tip, y))
+            .max(drop_mode.1);
+        rk4_limit_bounded(omega2, sigma)
+    }
+
+    /// Largest eigenvalue of `M⁻¹ A` for a symmetric positive semidefinite `A` given as the
+    /// product `apply(x, y): y = A x`, by power iteration (Rayleigh quotient, 1/s² or 1/s).
+    fn top_eigenvalue(&self, apply: impl Fn(&[f64], &mut [f64])) -> f64 {
         let n = self.n;
+        // a zig-zag (the stencils' top mode) with an irregular envelope, so that no mode of
+        // either end is orthogonal to the start
         let mut x: Vec<f64> = (0..=n)
-            .map(|kk| if kk % 2 == 0 { 1.0 } else { -1.0 })
+            .map(|kk| {
+                let sign = if kk % 2 == 0 { 1.0 } else { -1.0 };
+                sign * (1.0 + 0.25 * (kk % 3) as f64)
+            })
             .collect();
-        let mut kx = vec![0.0; n + 1];
+        let mut ax = vec![0.0; n + 1];
         let mut mx = vec![0.0; n + 1];
-        let zero = vec![0.0; n + 1];
-        let mut omega2 = 0.0;
+        let mut top = 0.0;
         for _ in 0..500 {
-            self.stiffness_times(&x, &mut kx);
+            apply(&x, &mut ax);
             self.mass_times(&x, &mut mx);
-            let rq = dot(&x, &kx) / dot(&x, &mx);
-            // next iterate: M⁻¹ K x, normalised to unit max-norm
-            self.solve_mass(&mut kx);
-            let norm = kx.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-            x.iter_mut().zip(&kx).for_each(|(xi, yi)| *xi = yi / norm);
-            let converged = (rq - omega2).abs() <= 1e-10 * rq;
-            omega2 = rq;
+            let rq = dot(&x, &ax) / dot(&x, &mx);
+            // next iterate: M⁻¹ A x, normalised to unit max-norm
+            self.solve_mass(&mut ax);
+            let norm = ax.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+            if !(norm > 0.0 && norm.is_finite()) {
+                return if norm == 0.0 {
+                    rq.max(0.0)
+                } else {
+                    f64::INFINITY
+                };
+            }
+            x.iter_mut().zip(&ax).for_each(|(xi, yi)| *xi = yi / norm);
+            let converged = (rq - top).abs() <= 1e-10 * rq;
+            top = rq;
             if converged {
                 break;
             }
         }
-        // damping Rayleigh quotient on the mode: S x from the damping stencil
-        let mut sx = vec![0.0; n + 1];
-        self.clone_without_stiffness()
-            .forces(&zero, &x, 0.0, 0.0, &mut sx);
-        self.mass_times(&x, &mut mx);
-        let sigma = -dot(&x, &sx) / dot(&x, &mx);
-        rk4_limit(omega2, sigma)
+        top
     }
 
-    /// `y = K x`, the tangent stiffness at `alpha = 0` (joints, ground, cable ignored), N/m · x.
-    fn stiffness_times(&self, x: &[f64], y: &mut [f64]) {
+    /// `y = K x`, the tangent stiffness at `alpha = 0` (joints, ground) plus `k_tip` on the tip
+    /// node (N/m · units of x).
+    fn stiffness_times(&self, x: &[f64], k_tip: f64, y: &mut [f64]) {
         let n = self.n;
         y[..=n].iter_mut().for_each(|v| *v = 0.0);
         let il2 = self.inv_l * self.inv_l;
@@ -420,18 +455,22 @@ impl Chain {
         let r = self.k_gnd_r * (x[1] - x[0]) * il2;
         y[0] += self.k_gnd_l * x[0] - r;
         y[1] += r;
+        y[n] += k_tip * x[n];
     }
 
-    /// A copy with zero joint stiffness, zero ground springs and no gravity: its forces are the
-    /// damping forces alone.
-    fn clone_without_stiffness(&self) -> Chain {
-        let mut c = self.clone();
-        c.atan_gain.iter_mut().for_each(|v| *v = 0.0);
-        c.k.iter_mut().for_each(|v| *v = 0.0);
-        c.k_gnd_l = 0.0;
-        c.k_gnd_r = 0.0;
-        c.g = 0.0;
-        c
+    /// `y = S x`, the joint dampers `c0 EᵀE` in node heights plus `c_tip` on the tip node
+    /// (N s/m · units of x).
+    fn damping_times(&self, x: &[f64], c_tip: f64, y: &mut [f64]) {
+        let n = self.n;
+        y[..=n].iter_mut().for_each(|v| *v = 0.0);
+        let s0 = self.c0 * self.inv_l * self.inv_l;
+        for i in 1..n {
+            let s = s0 * (x[i + 1] - 2.0 * x[i] + x[i - 1]);
+            y[i - 1] += s;
+            y[i] -= 2.0 * s;
+            y[i + 1] += s;
+        }
+        y[n] += c_tip * x[n];
     }
 
     /// Link length `l` (m).
@@ -494,6 +533,74 @@ pub fn rk4_limit(omega2: f64, sigma: f64) -> f64 {
         }
     }
     lo
+}
+
+/// First exit of the RK4 region along the ray `z = r e^{i theta}` of the left half plane
+/// (`theta ∈ [pi/2, pi]`): the largest `r` with `|R(z)| ≤ 1`, `R(z) = 1 + z + z²/2 + z³/6 + z⁴/24`.
+/// It lies between 2.615 (at theta ≈ 122°) and 2.943 (≈ 101°); 2√2 on the imaginary axis,
+/// 2.785 on the negative real axis.
+pub fn rk4_boundary_radius(theta: f64) -> f64 {
+    let (c, s) = (theta.cos(), theta.sin());
+    let amp = |r: f64| {
+        let (zr, zi) = (r * c, r * s);
+        // Horner in complex arithmetic: 1 + z(1 + z/2(1 + z/3(1 + z/4)))
+        let (mut ar, mut ai) = (1.0, 0.0);
+        for d in [4.0, 3.0, 2.0, 1.0] {
+            let (mr, mi) = ((ar * zr - ai * zi) / d, (ar * zi + ai * zr) / d);
+            ar = 1.0 + mr;
+            ai = mi;
+        }
+        ar * ar + ai * ai
+    };
+    // |z| ≤ 2.5 is inside the region in every direction of the left half plane, 3.0 outside
+    let (mut lo, mut hi) = (2.5, 3.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if amp(mid) <= 1.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// Largest `h` (s) keeping `h lambda` inside the RK4 region for every root `lambda` of
+/// `lambda² + s lambda + w = 0` with `s ∈ [0, sigma_max]` (1/s), `w ∈ [0, omega2_max]` (1/s²).
+///
+/// Complex roots have modulus `sqrt(w) ≤ omega` and make the angle `phi` with the negative real
+/// axis where `cos phi = s/(2 sqrt(w))`, so at angle `phi` their modulus is at most
+/// `min(omega, sigma_max/(2 cos phi))`; real roots lie in `[−sigma_max, 0]`. The limit is the
+/// smallest ratio of the region's radius to that modulus, scanned over `phi` (with the kink of
+/// the `min` as an extra sample, so the scan is accurate to second order in its spacing).
+pub fn rk4_limit_bounded(omega2_max: f64, sigma_max: f64) -> f64 {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let omega = omega2_max.max(0.0).sqrt();
+    let sigma = sigma_max.max(0.0);
+    let mut h = f64::INFINITY;
+    if sigma > 0.0 {
+        h = rk4_boundary_radius(PI) / sigma; // real roots
+    }
+    if omega > 0.0 {
+        h = h.min(rk4_boundary_radius(FRAC_PI_2) / omega); // s = 0: imaginary roots
+    }
+    let rho = |phi: f64| omega.min(0.5 * sigma / phi.cos());
+    const ANGLES: usize = 1024;
+    let kink = if sigma < 2.0 * omega {
+        (0.5 * sigma / omega).acos()
+    } else {
+        0.0
+    };
+    let samples = (1..ANGLES)
+        .map(|j| FRAC_PI_2 * j as f64 / ANGLES as f64)
+        .chain([kink]);
+    for phi in samples {
+        let r = rho(phi);
+        if r > 0.0 {
+            h = h.min(rk4_boundary_radius(PI - phi) / r);
+        }
+    }
+    h
 }
 
 /// Energies of the beam and impactor at one state (J). With the inputs held, the balance
