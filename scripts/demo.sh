@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The main job: builds the FMU and reproduces the paper through it, the way a user would —
+# FMPy on the zipped fmu/sstruct.fmu — writing a CSV and a PNG per scenario into out/ and
+# printing a summary table.
+#   scripts/setup.sh                              Python venv with pinned FMPy, numpy, matplotlib
+#   cargo build --release                         the library (the FMU's binary)
+#   cargo run --release --bin sstruct-fmu         packages fmu/sstruct.fmu (N = 6)
+#   demo/paper.py --fmu fmu/sstruct.fmu --out out Figs. 8, 10, 11, Section 2.1, co-simulation
+# Extra arguments go to demo/paper.py (e.g. --out DIR, --quick).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export MPLBACKEND=Agg
+step() { printf '\n==> %s\n' "$1"; }
+
+step "Python environment (.venv)"
+./scripts/setup.sh
+step "cargo build --release"
+cargo build --release
+step "packaging fmu/sstruct.fmu"
+cargo run --release --bin sstruct-fmu
+[[ -f fmu/sstruct.fmu ]] || { echo "the packager wrote no fmu/sstruct.fmu" >&2; exit 1; }
+step "the paper through FMPy (demo/paper.py)"
+.venv/bin/python demo/paper.py --fmu fmu/sstruct.fmu --out out "$@"

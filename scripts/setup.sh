@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Creates .venv with this machine's python3 and installs the pinned requirements.txt into it.
+# Idempotent: a second run only checks that the venv matches requirements.txt (by hash).
+# Needs nothing installed but python3 (with its venv module) and network access to PyPI.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PY=${PYTHON:-python3}
+VENV=.venv
+STAMP=$VENV/.requirements.sha256
+want=$(sha256sum requirements.txt | cut -d' ' -f1)
+
+if [[ ! -x $VENV/bin/python ]] || ! $VENV/bin/python -c 'import sys' 2>/dev/null; then
+    echo "setup: creating $VENV with $($PY --version 2>&1)"
+    rm -rf "$VENV"
+    if ! $PY -m venv "$VENV" 2>/dev/null; then
+        # Debian's python3 ships venv separately
+        if [[ $(id -u) == 0 ]] && command -v apt-get >/dev/null; then
+            echo "setup: installing python3-venv"
+            apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq python3-venv
+            rm -rf "$VENV"
+            $PY -m venv "$VENV"
+        else
+            echo "setup: '$PY -m venv' failed; install python3-venv" >&2
+            exit 1
+        fi
+    fi
+fi
+
+if [[ ! -f $STAMP ]] || [[ $(cat "$STAMP") != "$want" ]]; then
+    echo "setup: installing requirements.txt into $VENV"
+    $VENV/bin/python -m pip install --disable-pip-version-check -q -r requirements.txt
+    $VENV/bin/python -c 'import fmpy, numpy, matplotlib, pytest; print("setup: FMPy", fmpy.__version__, "numpy", numpy.__version__, "matplotlib", matplotlib.__version__, "pytest", pytest.__version__)'
+    echo "$want" > "$STAMP"
+else
+    echo "setup: $VENV is up to date with requirements.txt"
+fi
