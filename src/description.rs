@@ -28,20 +28,9 @@ pub const RESOURCE_FILE: &str = "sstruct.cfg";
 /// The FMU's `modelIdentifier`: the binary is `binaries/<platform>/sstruct.so`.
 pub const MODEL_IDENTIFIER: &str = "sstruct";
 
-/// Log categories declared in `LogCategories`, `(name, description)`. The FMI layer logs under
-/// exactly these names.
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logStatusError",
-        "Calls that return fmi2Error or fmi2Fatal, with the reason",
-    ),
-    (
-        "logStatusWarning",
-        "Calls that return fmi2Warning or fmi2Discard, with the reason",
-    ),
-    ("logCalls", "Every fmi2 function call with its arguments"),
-    ("logAll", "All of the above"),
-];
+/// Log categories declared in `LogCategories`, `(name, description)`: the FMI layer's list,
+/// so that the XML names exactly the categories it logs under.
+pub use crate::fmi::LOG_CATEGORIES;
 
 /// `DefaultExperiment` `(startTime, stopTime, stepSize)` in s.
 pub const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 1.0, 1e-3);

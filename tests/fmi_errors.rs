@@ -84,7 +84,7 @@ fn nan_input_is_discarded_with_the_last_successful_time() {
     let e = fmu.last();
     assert_eq!(
         (e.status, e.category.as_str()),
-        (fmi2Discard, "logStatusDiscard")
+        (fmi2Discard, "logStatusWarning")
     );
     assert!(
         e.message.contains("input T_r = NaN is not finite"),

@@ -17,26 +17,19 @@ use super::types::{
 use std::ffi::{CStr, CString};
 
 /// The log categories declared in `modelDescription.xml` (`LogCategories`), name and
-/// description, in the order [`Category`] numbers them. The packager writes them from here.
+/// description, in the order [`Category`] numbers them. The packager writes them from here
+/// (`description::LOG_CATEGORIES` re-exports this list).
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     (
-        "logStatusWarning",
-        "Warnings: the call succeeded but something needs attention (e.g. an unknown log category)",
-    ),
-    (
-        "logStatusDiscard",
-        "Steps refused with fmi2Discard: a non-finite input or a diverging state, with the last good time",
-    ),
-    (
         "logStatusError",
-        "Errors: illegal call order, invalid value, bad GUID or resources; the instance enters the Error state",
+        "Calls that return fmi2Error or fmi2Fatal, with the reason",
     ),
     (
-        "logStatusFatal",
-        "Fatal errors: an internal failure caught at the C boundary; only fmi2FreeInstance remains allowed",
+        "logStatusWarning",
+        "Calls that return fmi2Warning or fmi2Discard, with the reason",
     ),
-    ("logCalls", "Every call of an fmi2 function with its main arguments (debug logging)"),
-    ("logAll", "Every category above"),
+    ("logCalls", "Every fmi2 function call with its arguments"),
+    ("logAll", "All of the above"),
 ];
 
 /// Longest message text (bytes, before `%` is doubled) sent to the logger; longer ones are cut
@@ -46,27 +39,21 @@ pub const MAX_MESSAGE_BYTES: usize = 1000;
 /// A log category, indexing [`LOG_CATEGORIES`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Category {
-    /// `logStatusWarning`.
-    Warning = 0,
-    /// `logStatusDiscard`.
-    Discard = 1,
-    /// `logStatusError`.
-    Error = 2,
-    /// `logStatusFatal`.
-    Fatal = 3,
+    /// `logStatusError`: fmi2Error and fmi2Fatal.
+    Error = 0,
+    /// `logStatusWarning`: fmi2Warning and fmi2Discard.
+    Warning = 1,
     /// `logCalls`.
-    Calls = 4,
+    Calls = 2,
     /// `logAll`.
-    All = 5,
+    All = 3,
 }
 
 impl Category {
     /// Every category, in [`LOG_CATEGORIES`] order.
-    pub const ALL: [Category; 6] = [
-        Category::Warning,
-        Category::Discard,
+    pub const ALL: [Category; 4] = [
         Category::Error,
-        Category::Fatal,
+        Category::Warning,
         Category::Calls,
         Category::All,
     ];
@@ -79,10 +66,8 @@ impl Category {
     /// The name as a C string, for the logger.
     fn c_name(self) -> &'static CStr {
         match self {
-            Category::Warning => c"logStatusWarning",
-            Category::Discard => c"logStatusDiscard",
             Category::Error => c"logStatusError",
-            Category::Fatal => c"logStatusFatal",
+            Category::Warning => c"logStatusWarning",
             Category::Calls => c"logCalls",
             Category::All => c"logAll",
         }
@@ -92,10 +77,8 @@ impl Category {
     #[allow(non_upper_case_globals)] // the C names of the FMI headers
     pub fn of_status(status: fmi2Status) -> Category {
         match status {
-            fmi2Warning => Category::Warning,
-            fmi2Discard => Category::Discard,
-            fmi2Error => Category::Error,
-            fmi2Fatal => Category::Fatal,
+            fmi2Warning | fmi2Discard => Category::Warning,
+            fmi2Error | fmi2Fatal => Category::Error,
             _ => Category::Calls,
         }
     }
