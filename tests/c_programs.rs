@@ -1,0 +1,139 @@
+//! The C and C++ programs of `examples/c/`, compiled by the system compiler with warnings as
+//! errors against the committed `include/sstruct.h`, linked to the real `libsstruct.so`, run,
+//! and their output checked against the Rust core.
+
+mod c_support;
+
+use c_support::{build, declarations, field, lib_dir, root, run, Lang};
+use sstruct::{Loads, Params, Simulation};
+use std::process::Command;
+
+/// Peak cable force, its time, lowest tip height and its time over `steps` steps of `dt` of
+/// the paper's rig, stepped by the Rust core exactly as `impact.c` steps the C API.
+fn rust_impact(dt: f64, steps: u64) -> (f64, f64, f64, f64) {
+    let mut sim = Simulation::new(Params::paper_rig(), Loads::default(), 0.0).expect("valid rig");
+    let o = sim.outputs();
+    let (mut peak, mut t_peak, mut y_min, mut t_min) = (o.f_d, 0.0, o.y_tip, 0.0);
+    for _ in 0..steps {
+        sim.advance(dt).expect("the paper's rig is stable");
+        let o = sim.outputs();
+        if o.f_d > peak {
+            (peak, t_peak) = (o.f_d, sim.time());
+        }
+        if o.y_tip < y_min {
+            (y_min, t_min) = (o.y_tip, sim.time());
+        }
+    }
+    (peak, t_peak, y_min, t_min)
+}
+
+#[test]
+fn impact_c_agrees_with_the_rust_core() {
+    let Some(exe) = build(Lang::C, "impact.c", "impact", true, &[]) else {
+        return;
+    };
+    let out = run(&exe, &["1", "1e-4"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    eprintln!("impact.c:\n{text}{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(field(&text, "steps"), 10_000.0);
+    let (peak, t_peak, y_min, t_min) = rust_impact(1e-4, 10_000);
+    // The C program runs the very same compiled Rust code (Instance over Simulation) with the
+    // same sequence of floating-point operations, so the results agree to rounding; 1e-12
+    // relative leaves room only for printing/parsing (17 significant digits round-trip exactly).
+    for (key, rust) in [
+        ("peak_F_d", peak),
+        ("t_peak", t_peak),
+        ("min_y_tip", y_min),
+        ("t_min", t_min),
+    ] {
+        let c = field(&text, key);
+        assert!(
+            (c - rust).abs() <= 1e-12 * rust.abs().max(1e-3),
+            "{key}: C API {c:e} vs Rust core {rust:e}"
+        );
+    }
+    // and it is the impact, not a quiet beam: the cable goes taut at the paper's impact time
+    // t = 0.225 s (drop_height = g 0.225²/2), so the peak comes after it and the tip dips below
+    // its initial static height
+    assert!(peak > 1.0, "peak F_d = {peak} N");
+    assert!(t_peak > 0.225 && t_peak < 1.0, "t_peak = {t_peak} s");
+    assert!(y_min < field(&text, "y_tip_0"), "min y_tip {y_min} m");
+    assert!((field(&text, "t_final") - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn every_exported_sstruct_symbol_is_declared_in_the_header() {
+    let lib = lib_dir().join("libsstruct.so");
+    let nm = match Command::new("nm")
+        .arg("-D")
+        .arg("--defined-only")
+        .arg(&lib)
+        .output()
+    {
+        Ok(o) if o.status.success() => o,
+        other => panic!("cannot run nm -D on {}: {other:?}", lib.display()),
+    };
+    let exported: std::collections::BTreeSet<String> = String::from_utf8_lossy(&nm.stdout)
+        .lines()
+        .filter_map(|l| l.split_whitespace().last())
+        .filter(|s| s.starts_with("sstruct_"))
+        .map(str::to_string)
+        .collect();
+    let header = std::fs::read_to_string(root().join("include/sstruct.h")).expect("header");
+    let declared: std::collections::BTreeSet<String> = declarations(&header).into_iter().collect();
+    assert_eq!(
+        exported, declared,
+        "libsstruct.so exports (left) and sstruct.h declares (right) different sstruct_* functions"
+    );
+}
+
+#[test]
+fn bad_input_c_gets_documented_codes_and_messages() {
+    let Some(exe) = build(Lang::C, "bad_input.c", "bad_input", true, &[]) else {
+        return;
+    };
+    let out = run(&exe, &[]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(!text.contains("FAIL"), "bad_input.c:\n{text}");
+    let ok = text.lines().filter(|l| l.starts_with("ok ")).count();
+    // one line per check in bad_input.c; a check silently lost would lower the count
+    assert!(ok >= 90, "only {ok} checks ran:\n{text}");
+    assert!(text.contains(&format!("{ok} passed, 0 failed")), "{text}");
+}
+
+#[test]
+fn header_compiles_and_links_as_cpp() {
+    let Some(exe) = build(Lang::Cxx, "header_cpp.cpp", "header_cpp", true, &[]) else {
+        return;
+    };
+    let out = run(&exe, &[]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(field(&text, "n_links"), 6.0);
+    assert_eq!(field(&text, "n_alpha"), 5.0);
+    // step_to(k * 1e-3) lands on the requested time exactly
+    assert_eq!(field(&text, "time"), 0.1);
+    // the same run in the Rust core: a 1 N tip load from the (loaded) equilibrium, 100 steps
+    let mut inst = sstruct::instance::Instance::new(6).unwrap();
+    inst.set_by_name("T_r", 1.0).unwrap();
+    inst.initialize().unwrap();
+    for k in 1..=100 {
+        inst.advance(inst.time(), k as f64 * 1e-3).unwrap();
+    }
+    let y_tip = inst.get_by_name("y_tip").unwrap();
+    // same compiled code, same operations: equal to rounding (see impact_c_agrees…)
+    assert!(
+        (field(&text, "y_tip") - y_tip).abs() <= 1e-12 * y_tip.abs(),
+        "{text}"
+    );
+    assert_eq!(field(&text, "y_tip_clone"), field(&text, "y_tip"));
+    for i in 1..=5 {
+        let a = inst.get_by_name(&format!("alpha[{i}]")).unwrap();
+        let c = field(&text, &format!("alpha_{i}"));
+        assert!(
+            (c - a).abs() <= 1e-12 * a.abs().max(1e-9),
+            "alpha[{i}]: {c} vs {a}"
+        );
+    }
+    // a downward load bends the tip below the unloaded beam's rest height
+    assert!(y_tip < 0.0);
+}
