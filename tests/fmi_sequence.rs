@@ -219,6 +219,16 @@ fn call_logging_follows_logging_on_and_categories() {
     assert!(quiet.log().is_empty(), "{:?}", quiet.log());
 
     let loud = Fmu::with_logging(2, true);
+    // the callbacks struct given to fmi2Instantiate was a temporary, freed right after the
+    // call: every message here went through the FMU's own copy
+    let first = &loud.log()[0];
+    assert!(
+        first
+            .message
+            .starts_with("fmi2Instantiate(instanceName = \"beam\", fmuType = 1"),
+        "{}",
+        first.message
+    );
     loud.init(0.0, None);
     assert_eq!(loud.step(0.0, 1e-3), fmi2OK);
     let e = loud.last();

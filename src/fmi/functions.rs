@@ -134,6 +134,12 @@ unsafe fn opt_str(p: fmi2String) -> Option<String> {
     }
 }
 
+/// A string argument for a log message: quoted, or `NULL`.
+fn shown(s: &Option<String>) -> String {
+    s.as_ref()
+        .map_or("NULL".to_string(), |s| format!("\"{s}\""))
+}
+
 /// The snapshot behind an `fmi2FMUstate`, if tagged as one.
 unsafe fn snapshot<'a>(s: fmi2FMUstate) -> CallResult<&'a mut Snapshot> {
     match (s as *mut Snapshot).as_mut() {
@@ -236,8 +242,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
         );
         log.call(|| {
             format!(
-                "fmi2Instantiate(instanceName = {name:?}, fmuType = {fmuType}, fmuGUID = {guid:?}, \
-                 fmuResourceLocation = {location:?}, visible = {visible}, loggingOn = {loggingOn})"
+                "fmi2Instantiate(instanceName = {}, fmuType = {fmuType}, fmuGUID = {}, \
+                 fmuResourceLocation = {}, visible = {visible}, loggingOn = {loggingOn})",
+                shown(&name),
+                shown(&guid),
+                shown(&location)
             )
         });
         let result = if callbacks.is_none() {
