@@ -228,10 +228,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
     visible: fmi2Boolean,
     loggingOn: fmi2Boolean,
 ) -> fmi2Component {
+    // SAFETY: a non-NULL `functions` points at a valid struct for the duration of the call;
+    // it is copied by value and the pointer is not kept.
+    let callbacks = functions.as_ref().copied();
     let r = catch_unwind(|| {
-        // SAFETY: a non-NULL `functions` points at a valid struct for the duration of the call;
-        // it is copied by value and the pointer is not kept.
-        let callbacks = functions.as_ref().copied();
         let name = opt_str(instanceName);
         let guid = opt_str(fmuGUID);
         let location = opt_str(fmuResourceLocation);
@@ -272,7 +272,14 @@ pub unsafe extern "C" fn fmi2Instantiate(
             }
         }
     });
-    r.unwrap_or(ptr::null_mut())
+    r.unwrap_or_else(|payload| {
+        let msg = format!(
+            "fmi2Instantiate: internal error, no instance was created: {}",
+            panic_text(payload.as_ref())
+        );
+        let _ = catch_unwind(|| Logger::new(callbacks, "sstruct", false).status(fmi2Fatal, &msg));
+        ptr::null_mut()
+    })
 }
 
 /// `fmi2FreeInstance`: destroys the instance, in any state; NULL is ignored.
