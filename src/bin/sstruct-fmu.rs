@@ -3,6 +3,7 @@
 //! ```text
 //! cargo build --release && cargo run --release --bin sstruct-fmu -- [--links N] [--out PATH] [--lib PATH]
 //! cargo run --bin sstruct-fmu -- --xml [--links N] [--out PATH]
+//! cargo run --release --bin sstruct-fmu -- --stats [--links N]
 //! ```
 //!
 //! Paths: the default output `fmu/sstruct.fmu` is anchored at the crate root (the
@@ -22,6 +23,7 @@ const DEFAULT_LINKS: u64 = 6;
 const USAGE: &str = "\
 usage: sstruct-fmu [--links N] [--out PATH] [--lib PATH]
        sstruct-fmu --xml [--links N] [--out PATH]
+       sstruct-fmu --stats [--links N]
 
 Writes the FMI 2.0 Co-Simulation FMU of the preloaded N-link S-structure.
   --links N   number of links, 2 <= N <= 10000 (default 6)
@@ -31,6 +33,8 @@ Writes the FMI 2.0 Co-Simulation FMU of the preloaded N-link S-structure.
               executable; build it with `cargo build --release`)
   --xml       write only modelDescription.xml (regenerate the committed copy with
               `cargo run --bin sstruct-fmu -- --xml --out modelDescription/modelDescription.xml`)
+  --stats     print the description's size and the time guid(N) takes (the FMU
+              computes it at every fmi2Instantiate), best of 5 runs
   -h, --help  this text";
 
 struct Args {
@@ -38,6 +42,7 @@ struct Args {
     out: Option<PathBuf>,
     lib: Option<PathBuf>,
     xml: bool,
+    stats: bool,
 }
 
 fn parse_args() -> Result<Option<Args>, String> {
@@ -46,6 +51,7 @@ fn parse_args() -> Result<Option<Args>, String> {
         out: None,
         lib: None,
         xml: false,
+        stats: false,
     };
     let mut it = std::env::args_os().skip(1);
     while let Some(a) = it.next() {
@@ -60,6 +66,7 @@ fn parse_args() -> Result<Option<Args>, String> {
         match a.as_str() {
             "-h" | "--help" => return Ok(None),
             "--xml" => args.xml = true,
+            "--stats" => args.stats = true,
             "--out" => args.out = Some(value("--out")?),
             "--lib" => args.lib = Some(value("--lib")?),
             "--links" => {
@@ -95,6 +102,25 @@ fn default_lib() -> Result<PathBuf, String> {
 
 fn run(args: Args) -> Result<(), String> {
     let n = description::check_fmu_links(args.links).map_err(|e| e.to_string())?;
+    if args.stats {
+        let t = std::time::Instant::now();
+        let bytes = description::model_description(n).len();
+        let t_xml = t.elapsed();
+        let mut best = std::time::Duration::MAX;
+        for _ in 0..5 {
+            let t = std::time::Instant::now();
+            std::hint::black_box(description::guid(std::hint::black_box(n)));
+            best = best.min(t.elapsed());
+        }
+        println!(
+            "N = {n}: {} variables, modelDescription.xml {bytes} bytes (generated in {:.3} ms), \
+             guid(N) best of 5: {:.3} ms",
+            sstruct::variables::Table::new(n).len(),
+            t_xml.as_secs_f64() * 1e3,
+            best.as_secs_f64() * 1e3
+        );
+        return Ok(());
+    }
     if args.xml {
         let xml = description::model_description(n);
         return match &args.out {
