@@ -321,6 +321,10 @@ impl Instance {
             name: v.name(),
             why,
         };
+        // a constant (N, an output constant in FMI 2.0) is refused as such, whatever its causality
+        if fam.variability == crate::variables::Variability::Constant {
+            return Err(not_settable("is a constant"));
+        }
         match fam.causality {
             Causality::Input => {
                 match fam.var {

@@ -9,8 +9,9 @@
 //! Paths: the default output `fmu/sstruct.fmu` is anchored at the crate root (the
 //! `CARGO_MANIFEST_DIR` this binary was compiled in), so it lands in the same place whatever the
 //! current directory; a path given with `--out` or `--lib` is taken as given (relative to the
-//! current directory, as for any command). The library defaults to `libsstruct.so` next to this
-//! executable, i.e. the cdylib cargo built in the same profile (`target/release/`).
+//! current directory, as for any command). The library defaults to the cdylib cargo built in
+//! this executable's profile: the newer of `libsstruct.so` next to this executable and the one
+//! in `deps/` beside it (see [`default_lib`]).
 
 use sstruct::description::{self, MAX_FMU_LINKS, MIN_FMU_LINKS};
 use sstruct::package;
@@ -29,8 +30,9 @@ Writes the FMI 2.0 Co-Simulation FMU of the preloaded N-link S-structure.
   --links N   number of links, 2 <= N <= 10000 (default 6)
   --out PATH  output file (default: fmu/sstruct.fmu in the crate root;
               with --xml: standard output)
-  --lib PATH  the shared library to ship (default: libsstruct.so next to this
-              executable; build it with `cargo build --release`)
+  --lib PATH  the shared library to ship (default: the newer of libsstruct.so
+              and deps/libsstruct.so next to this executable, i.e. the cdylib cargo
+              built with it; build it with `cargo build --release`)
   --xml       write only modelDescription.xml (regenerate the committed copy with
               `cargo run --bin sstruct-fmu -- --xml --out modelDescription/modelDescription.xml`)
   --stats     print the description's size and the time guid(N) takes (the FMU
@@ -91,13 +93,23 @@ fn default_out() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fmu/sstruct.fmu")
 }
 
+/// The cdylib cargo built in this executable's profile. `cargo build` puts it next to the
+/// executable (`target/<profile>/libsstruct.so`), but `cargo run --bin sstruct-fmu` and
+/// `cargo test` only refresh the copy in `target/<profile>/deps/` and leave the one beside the
+/// executable stale (or absent in a fresh clone). So take whichever of the two was written last.
 fn default_lib() -> Result<PathBuf, String> {
     let exe = std::env::current_exe()
         .map_err(|e| format!("cannot locate this executable to find libsstruct.so: {e}"))?;
     let dir = exe
         .parent()
         .ok_or_else(|| format!("{} has no parent directory", exe.display()))?;
-    Ok(dir.join("libsstruct.so"))
+    let candidates = [dir.join("libsstruct.so"), dir.join("deps/libsstruct.so")];
+    let newest = candidates
+        .iter()
+        .filter_map(|p| Some((std::fs::metadata(p).ok()?.modified().ok()?, p)))
+        .max_by_key(|(t, _)| *t)
+        .map(|(_, p)| p.clone());
+    Ok(newest.unwrap_or_else(|| candidates[0].clone()))
 }
 
 fn run(args: Args) -> Result<(), String> {
