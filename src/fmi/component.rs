@@ -66,6 +66,8 @@ pub const COMPONENT_MAGIC: u64 = 0x5353_5452_5543_5446; // "SSTRUCTF"
 
 /// An FMU instance (see the module doc).
 #[derive(Debug)]
+// repr(C): the tag is the first 8 bytes, so checking it reads inside any tagged allocation
+#[repr(C)]
 pub struct Component {
     /// [`COMPONENT_MAGIC`] while alive.
     pub magic: u64,

@@ -38,13 +38,13 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
 
 /// The instance behind `c`, if `c` is non-NULL and tagged as one.
 unsafe fn component<'a>(c: fmi2Component) -> Option<&'a mut Component> {
-    let p = c as *mut Component;
-    // SAFETY: `c` came from `fmi2Instantiate` (a boxed `Component`) unless the importer broke
-    // the contract; the tag catches an FMU state or a freed instance passed by mistake.
-    match p.as_mut() {
-        Some(comp) if comp.magic == COMPONENT_MAGIC => Some(comp),
-        _ => None,
+    // SAFETY: `c` came from `fmi2Instantiate` (a boxed `Component`, `repr(C)` with its tag
+    // first) unless the importer broke the contract; only the tag is read before it is trusted,
+    // which catches an FMU state (also tagged first) or a freed instance passed by mistake.
+    if c.is_null() || *(c as *const u64) != COMPONENT_MAGIC {
+        return None;
     }
+    (c as *mut Component).as_mut()
 }
 
 /// The shape of every entry point that takes an instance (see the module doc). `args` builds
@@ -142,11 +142,16 @@ fn shown(s: &Option<String>) -> String {
 
 /// The snapshot behind an `fmi2FMUstate`, if tagged as one.
 unsafe fn snapshot<'a>(s: fmi2FMUstate) -> CallResult<&'a mut Snapshot> {
-    match (s as *mut Snapshot).as_mut() {
-        Some(snap) if snap.magic == SNAPSHOT_MAGIC => Ok(snap),
-        Some(_) => Err("FMUstate is not an FMU state of this FMU (or was freed)".into()),
-        None => Err("FMUstate is NULL".into()),
+    if s.is_null() {
+        return Err("FMUstate is NULL".into());
     }
+    // SAFETY: as for `component`: only the leading tag is read before the pointer is trusted.
+    if *(s as *const u64) != SNAPSHOT_MAGIC {
+        return Err("FMUstate is not an FMU state of this FMU (or was freed)".into());
+    }
+    (s as *mut Snapshot)
+        .as_mut()
+        .ok_or_else(|| "FMUstate is NULL".into())
 }
 
 /// Stores `snap` in `*target`: overwrites the state there if any, else allocates one.

@@ -41,6 +41,8 @@ pub const SNAPSHOT_MAGIC: u64 = 0x5353_5452_5543_5453; // "SSTRUCTS"
 /// state, time) and the FMI state, experiment and last successful time. Not the logger, the
 /// instance name or the debug-logging settings, which belong to the instance.
 #[derive(Clone, Debug)]
+// repr(C): the tag is the first 8 bytes, so checking it reads inside any tagged allocation
+#[repr(C)]
 pub struct Snapshot {
     /// [`SNAPSHOT_MAGIC`] while alive.
     pub magic: u64,
