@@ -89,6 +89,128 @@ fn elf_reader_agrees_with_nm() {
     }
 }
 
+/// `readelf -d`'s NEEDED entries and `readelf -V`'s required versions of `lib`.
+fn readelf_dependencies(lib: &Path) -> (Vec<String>, BTreeSet<String>) {
+    let run = |flag: &str| {
+        let out = Command::new("readelf")
+            .args([flag, "--wide"])
+            .arg(lib)
+            .output()
+            .expect("binutils readelf");
+        assert!(out.status.success());
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let needed = run("-d")
+        .lines()
+        .filter(|l| l.contains("(NEEDED)"))
+        .filter_map(|l| Some(l.split('[').nth(1)?.trim_end_matches(']').to_string()))
+        .collect();
+    let versions = run("-V");
+    let needs = versions.split("Version needs section").nth(1).unwrap_or("");
+    let versions = needs
+        .lines()
+        .filter(|l| l.contains("Flags:"))
+        .filter_map(|l| {
+            Some(
+                l.split("Name: ")
+                    .nth(1)?
+                    .split_whitespace()
+                    .next()?
+                    .to_string(),
+            )
+        })
+        .collect();
+    (needed, versions)
+}
+
+#[test]
+fn dependency_reader_agrees_with_readelf() {
+    let dir = scratch("readelf");
+    let lib = dir.join("libwithm.so");
+    let src = dir.join("m.c");
+    std::fs::write(
+        &src,
+        "#include <math.h>\n#include <stdio.h>\ndouble f(double x) { printf(\"%g\", x); return atan(x); }\n",
+    )
+    .unwrap();
+    let ok = Command::new("cc")
+        .args(["-shared", "-fPIC", "-o"])
+        .arg(&lib)
+        .arg(&src)
+        .arg("-lm")
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    let deps = elf::dependencies(&std::fs::read(&lib).unwrap()).unwrap();
+    let (needed, versions) = readelf_dependencies(&lib);
+    assert_eq!(deps.libraries, needed);
+    assert!(deps.libraries.contains(&"libc.so.6".to_string()));
+    assert_eq!(
+        deps.versions.iter().cloned().collect::<BTreeSet<_>>(),
+        versions
+    );
+    assert!(deps.min_glibc().is_some_and(|v| v >= (2, 2)), "{deps:?}");
+}
+
+#[test]
+fn a_library_needing_a_non_system_library_is_refused() {
+    let dir = scratch("extradep");
+    let helper = dir.join("libhelper.so");
+    std::fs::write(dir.join("h.c"), "int helper(void) { return 1; }\n").unwrap();
+    assert!(Command::new("cc")
+        .args(["-shared", "-fPIC", "-o"])
+        .arg(&helper)
+        .arg(dir.join("h.c"))
+        .status()
+        .unwrap()
+        .success());
+    let body: String = FMI2_CS_FUNCTIONS
+        .iter()
+        .map(|n| format!("int helper(void); int {n}(void) {{ return helper(); }}\n"))
+        .collect();
+    std::fs::write(dir.join("lib.c"), body).unwrap();
+    let lib = dir.join("libsstruct.so");
+    assert!(Command::new("cc")
+        .args(["-shared", "-fPIC", "-o"])
+        .arg(&lib)
+        .arg(dir.join("lib.c"))
+        .arg(format!("-L{}", dir.display()))
+        .arg("-lhelper")
+        .status()
+        .unwrap()
+        .success());
+    match package::write_fmu(6, &lib, &dir.join("x.fmu")) {
+        Err(PackageError::UnexpectedDependencies { libraries, .. }) => {
+            assert_eq!(libraries, ["libhelper.so"])
+        }
+        other => panic!("expected UnexpectedDependencies, got {other:?}"),
+    }
+}
+
+/// The cdylib cargo built for this test run (`target/<profile>/deps/libsstruct.so`, beside this
+/// test executable) is the library the FMU ships: it passes the packager's check.
+#[test]
+fn the_crates_own_library_passes_the_check() {
+    let exe = std::env::current_exe().unwrap();
+    let lib = exe.parent().unwrap().join("libsstruct.so");
+    let bytes = std::fs::read(&lib).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e} (cargo builds the cdylib with the tests)",
+            lib.display()
+        )
+    });
+    let deps = package::check_library(&lib, &bytes).unwrap();
+    let (needed, _) = readelf_dependencies(&lib);
+    assert_eq!(deps.libraries, needed);
+    let exported: BTreeSet<String> = elf::exported_functions(&bytes)
+        .unwrap()
+        .into_iter()
+        .collect();
+    for f in FMI2_CS_FUNCTIONS {
+        assert!(exported.contains(f), "{f}");
+    }
+}
+
 #[test]
 fn a_library_without_the_fmi_functions_is_refused_with_their_names() {
     let dir = scratch("missing");
@@ -193,6 +315,10 @@ fn the_archive_has_the_fmi_layout_and_the_generated_contents() {
         assert_eq!(html.matches("<tr><td><code>").count(), table.len());
         assert!(html.contains(&description::guid(n)));
         assert!(html.contains("Sign conventions") && html.contains("Joint numbering"));
+        assert!(html.contains("<h2>Binary</h2>"));
+        for l in &summary.binary.libraries {
+            assert!(html.contains(l.as_str()), "{l}");
+        }
         // writing the same FMU twice gives the same bytes (no timestamps)
         let again = dir.join("again.fmu");
         package::write_fmu(n, &lib, &again).unwrap();

@@ -159,14 +159,22 @@ fn run(args: Args) -> Result<(), String> {
     }
     let out = args.out.unwrap_or_else(default_out);
     let s = package::write_fmu(n, &lib, &out).map_err(|e| e.to_string())?;
+    let glibc = s
+        .binary
+        .min_glibc()
+        .map_or("no glibc version".to_string(), |(a, b)| {
+            format!("glibc >= {a}.{b}")
+        });
     println!(
-        "wrote {} ({} bytes): N = {}, guid {}, modelDescription.xml {} bytes, binary from {}",
+        "wrote {} ({} bytes): N = {}, guid {}, modelDescription.xml {} bytes, binary from {} \
+         (needs {}; {glibc})",
         out.display(),
         s.fmu_bytes,
         s.links,
         s.guid,
         s.description_bytes,
-        lib.display()
+        lib.display(),
+        s.binary.libraries.join(", ")
     );
     Ok(())
 }

@@ -23,6 +23,12 @@ const ET_DYN: u16 = 3;
 const EM_X86_64: u16 = 62;
 /// Section type of the dynamic symbol table.
 const SHT_DYNSYM: u32 = 11;
+/// Section type of the dynamic section (`DT_*` entries).
+const SHT_DYNAMIC: u32 = 6;
+/// Section type of the GNU version-needed table (`.gnu.version_r`).
+const SHT_GNU_VERNEED: u32 = 0x6fff_fffe;
+/// Dynamic entry naming a needed library.
+const DT_NEEDED: u64 = 1;
 /// Symbol type of a function.
 const STT_FUNC: u8 = 2;
 /// Symbol bindings visible to the loader.
@@ -63,9 +69,11 @@ fn u64_at(b: &[u8], off: u64) -> Result<u64, ElfError> {
     Ok(u64::from_le_bytes(a))
 }
 
-/// The names of the functions an x86-64 ELF shared library exports (defined, global or weak,
-/// default or protected visibility, in `.dynsym`), in table order.
-pub fn exported_functions(b: &[u8]) -> Result<Vec<String>, ElfError> {
+/// One section header: `(sh_type, sh_offset, sh_size, sh_link, sh_entsize)`.
+type Section = (u32, u64, u64, u32, u64);
+
+/// Checks the ELF header (x86-64 shared object) and returns its section headers.
+fn sections(b: &[u8]) -> Result<Vec<Section>, ElfError> {
     if slice(b, 0, 4)? != b"\x7fELF" {
         return Err(err("not an ELF file (no \\x7fELF magic)"));
     }
@@ -93,37 +101,60 @@ pub fn exported_functions(b: &[u8]) -> Result<Vec<String>, ElfError> {
     if shentsize < 64 {
         return Err(err(format!("section header size {shentsize} < 64")));
     }
-    let section = |i: u64| -> Result<(u32, u64, u64, u32, u64), ElfError> {
-        let h = shoff
-            .checked_add(i.checked_mul(shentsize).ok_or_else(|| err("overflow"))?)
-            .ok_or_else(|| err("overflow"))?;
-        Ok((
-            u32_at(b, h + 4)?,  // sh_type
-            u64_at(b, h + 24)?, // sh_offset
-            u64_at(b, h + 32)?, // sh_size
-            u32_at(b, h + 40)?, // sh_link
-            u64_at(b, h + 56)?, // sh_entsize
-        ))
-    };
-    let mut dynsym = None;
-    for i in 0..shnum {
-        let s = section(i)?;
-        if s.0 == SHT_DYNSYM {
-            dynsym = Some(s);
-            break;
-        }
-    }
-    let (_, sym_off, sym_size, strtab_index, sym_entsize) =
-        dynsym.ok_or_else(|| err("no dynamic symbol table (.dynsym): exports nothing"))?;
+    (0..shnum)
+        .map(|i| {
+            let h = shoff
+                .checked_add(i * shentsize)
+                .ok_or_else(|| err("section header offset overflow"))?;
+            Ok((
+                u32_at(b, h + 4)?,  // sh_type
+                u64_at(b, h + 24)?, // sh_offset
+                u64_at(b, h + 32)?, // sh_size
+                u32_at(b, h + 40)?, // sh_link
+                u64_at(b, h + 56)?, // sh_entsize
+            ))
+        })
+        .collect()
+}
+
+/// The bytes of the string table that section `s` links to.
+fn linked_strings<'a>(b: &'a [u8], all: &[Section], s: &Section) -> Result<&'a [u8], ElfError> {
+    let strtab = all
+        .get(s.3 as usize)
+        .ok_or_else(|| err("string table index out of range"))?;
+    slice(b, strtab.1, strtab.2)
+}
+
+/// The NUL-terminated string at `off` in `strtab`.
+fn string_at(strtab: &[u8], off: u64) -> Result<String, ElfError> {
+    let rest = usize::try_from(off)
+        .ok()
+        .and_then(|o| strtab.get(o..))
+        .ok_or_else(|| err("name outside the string table"))?;
+    let end = rest
+        .iter()
+        .position(|&c| c == 0)
+        .ok_or_else(|| err("unterminated name"))?;
+    Ok(String::from_utf8_lossy(&rest[..end]).into_owned())
+}
+
+/// The names of the functions an x86-64 ELF shared library exports (defined, global or weak,
+/// default or protected visibility, in `.dynsym`), in table order.
+pub fn exported_functions(b: &[u8]) -> Result<Vec<String>, ElfError> {
+    let all = sections(b)?;
+    let dynsym = all
+        .iter()
+        .find(|s| s.0 == SHT_DYNSYM)
+        .ok_or_else(|| err("no dynamic symbol table (.dynsym): exports nothing"))?;
+    let (_, sym_off, sym_size, _, sym_entsize) = *dynsym;
     if sym_entsize < 24 {
         return Err(err(format!("symbol entry size {sym_entsize} < 24")));
     }
-    let (_, str_off, str_size, _, _) = section(u64::from(strtab_index))?;
-    let strtab = slice(b, str_off, str_size)?;
+    let strtab = linked_strings(b, &all, dynsym)?;
     let mut names = Vec::new();
     for k in 0..sym_size / sym_entsize {
         let s = sym_off + k * sym_entsize;
-        let name_off = u32_at(b, s)? as usize;
+        let name_off = u32_at(b, s)?;
         let info = slice(b, s + 4, 1)?[0];
         let other = slice(b, s + 5, 1)?[0];
         let shndx = u16_at(b, s + 6)?;
@@ -132,19 +163,85 @@ pub fn exported_functions(b: &[u8]) -> Result<Vec<String>, ElfError> {
             && kind == STT_FUNC
             && (bind == STB_GLOBAL || bind == STB_WEAK)
             && (vis == STV_DEFAULT || vis == STV_PROTECTED);
-        if !exported {
-            continue;
+        if exported {
+            names.push(string_at(strtab, u64::from(name_off))?);
         }
-        let rest = strtab
-            .get(name_off..)
-            .ok_or_else(|| err("symbol name outside the string table"))?;
-        let end = rest
-            .iter()
-            .position(|&c| c == 0)
-            .ok_or_else(|| err("unterminated symbol name"))?;
-        names.push(String::from_utf8_lossy(&rest[..end]).into_owned());
     }
     Ok(names)
+}
+
+/// What a shared library needs from the system at load time.
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub struct Dependencies {
+    /// `DT_NEEDED` libraries (`readelf -d`), in order.
+    pub libraries: Vec<String>,
+    /// Symbol versions required from them (`.gnu.version_r`, e.g. `GLIBC_2.34`), sorted and
+    /// unique.
+    pub versions: Vec<String>,
+}
+
+impl Dependencies {
+    /// The newest `GLIBC_x.y` version required, as `(x, y)`, if any.
+    pub fn min_glibc(&self) -> Option<(u32, u32)> {
+        self.versions
+            .iter()
+            .filter_map(|v| {
+                let (major, minor) = v.strip_prefix("GLIBC_")?.split_once('.')?;
+                let minor = minor.split('.').next()?;
+                Some((major.parse().ok()?, minor.parse().ok()?))
+            })
+            .max()
+    }
+}
+
+/// The libraries and symbol versions an x86-64 ELF shared library needs.
+pub fn dependencies(b: &[u8]) -> Result<Dependencies, ElfError> {
+    let all = sections(b)?;
+    let mut deps = Dependencies::default();
+    if let Some(dynamic) = all.iter().find(|s| s.0 == SHT_DYNAMIC) {
+        let strtab = linked_strings(b, &all, dynamic)?;
+        let entsize = dynamic.4.max(16);
+        for k in 0..dynamic.2 / entsize {
+            let e = dynamic.1 + k * entsize;
+            let (tag, val) = (u64_at(b, e)?, u64_at(b, e + 8)?);
+            if tag == 0 {
+                break; // DT_NULL ends the table
+            }
+            if tag == DT_NEEDED {
+                deps.libraries.push(string_at(strtab, val)?);
+            }
+        }
+    }
+    let mut versions = std::collections::BTreeSet::new();
+    if let Some(verneed) = all.iter().find(|s| s.0 == SHT_GNU_VERNEED) {
+        let strtab = linked_strings(b, &all, verneed)?;
+        let end = verneed.1.saturating_add(verneed.2);
+        let mut v = verneed.1;
+        // Elf64_Verneed { vn_version u16, vn_cnt u16, vn_file u32, vn_aux u32, vn_next u32 }
+        // Elf64_Vernaux { vna_hash u32, vna_flags u16, vna_other u16, vna_name u32, vna_next u32 }
+        for _ in 0..1024 {
+            if v >= end {
+                break;
+            }
+            let cnt = u16_at(b, v + 2)?;
+            let mut a = v + u64::from(u32_at(b, v + 8)?);
+            for _ in 0..cnt {
+                versions.insert(string_at(strtab, u64::from(u32_at(b, a + 8)?))?);
+                let next = u32_at(b, a + 12)?;
+                if next == 0 {
+                    break;
+                }
+                a += u64::from(next);
+            }
+            let next = u32_at(b, v + 12)?;
+            if next == 0 {
+                break;
+            }
+            v += u64::from(next);
+        }
+    }
+    deps.versions = versions.into_iter().collect();
+    Ok(deps)
 }
 
 #[cfg(test)]
@@ -158,10 +255,12 @@ mod tests {
         let mut b = b"\x7fELF\x02\x01\x01".to_vec();
         b.resize(20, 0);
         assert!(exported_functions(&b).is_err());
+        assert!(dependencies(&b).is_err());
         // every prefix of a real library fails cleanly
         let exe = std::fs::read(std::env::current_exe().unwrap()).unwrap();
         for len in [0, 3, 17, 63, 64, 200, 4096] {
             let _ = exported_functions(&exe[..len.min(exe.len())]);
+            let _ = dependencies(&exe[..len.min(exe.len())]);
         }
     }
 }

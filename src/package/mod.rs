@@ -60,6 +60,19 @@ pub const FMI2_CS_FUNCTIONS: [&str; 34] = [
     "fmi2GetStringStatus",
 ];
 
+/// The system libraries the shipped binary may need (glibc's parts and the GCC runtime, present
+/// on every Linux distribution); anything else would make the FMU fail to load elsewhere
+/// (FMI-NOTES pain point 3).
+pub const ALLOWED_LIBRARIES: [&str; 7] = [
+    "libc.so.6",
+    "libm.so.6",
+    "libgcc_s.so.1",
+    "ld-linux-x86-64.so.2",
+    "libpthread.so.0",
+    "libdl.so.2",
+    "librt.so.1",
+];
+
 /// Path of the binary inside the archive.
 pub fn binary_entry() -> String {
     format!("binaries/linux64/{MODEL_IDENTIFIER}.so")
@@ -84,6 +97,13 @@ pub enum PackageError {
         /// What is wrong with it.
         why: String,
     },
+    /// The library needs a shared library that is not part of every Linux system.
+    UnexpectedDependencies {
+        /// The file.
+        path: PathBuf,
+        /// The libraries outside [`ALLOWED_LIBRARIES`].
+        libraries: Vec<String>,
+    },
     /// The library does not export every FMI 2.0 Co-Simulation function.
     MissingFunctions {
         /// The file.
@@ -102,6 +122,13 @@ impl fmt::Display for PackageError {
                 f,
                 "{} is not a linux64 shared library: {why}",
                 path.display()
+            ),
+            PackageError::UnexpectedDependencies { path, libraries } => write!(
+                f,
+                "{} needs {}, which an importer's machine may not have (allowed: {})",
+                path.display(),
+                libraries.join(", "),
+                ALLOWED_LIBRARIES.join(", ")
             ),
             PackageError::MissingFunctions { path, missing } => write!(
                 f,
@@ -145,29 +172,45 @@ pub struct FmuSummary {
     pub description_bytes: usize,
     /// Size of the archive in bytes.
     pub fmu_bytes: u64,
+    /// What the shipped binary needs at load time.
+    pub binary: elf::Dependencies,
 }
 
-/// Checks that `bytes` (read from `path`) are an x86-64 ELF shared library exporting every
-/// function of [`FMI2_CS_FUNCTIONS`] from its dynamic symbol table.
-pub fn check_library(path: &Path, bytes: &[u8]) -> Result<(), PackageError> {
-    let exported = elf::exported_functions(bytes).map_err(|e| PackageError::NotALibrary {
+/// Checks that `bytes` (read from `path`) are an x86-64 ELF shared library that exports every
+/// function of [`FMI2_CS_FUNCTIONS`] from its dynamic symbol table and needs no library outside
+/// [`ALLOWED_LIBRARIES`]; returns what it needs.
+pub fn check_library(path: &Path, bytes: &[u8]) -> Result<elf::Dependencies, PackageError> {
+    let not_a_library = |e: elf::ElfError| PackageError::NotALibrary {
         path: path.to_path_buf(),
         why: e.0,
-    })?;
+    };
+    let exported = elf::exported_functions(bytes).map_err(not_a_library)?;
     let exported: std::collections::HashSet<&str> = exported.iter().map(String::as_str).collect();
     let missing: Vec<&'static str> = FMI2_CS_FUNCTIONS
         .iter()
         .copied()
         .filter(|f| !exported.contains(f))
         .collect();
-    if missing.is_empty() {
-        Ok(())
-    } else {
-        Err(PackageError::MissingFunctions {
+    if !missing.is_empty() {
+        return Err(PackageError::MissingFunctions {
             path: path.to_path_buf(),
             missing,
-        })
+        });
     }
+    let deps = elf::dependencies(bytes).map_err(not_a_library)?;
+    let unexpected: Vec<String> = deps
+        .libraries
+        .iter()
+        .filter(|l| !ALLOWED_LIBRARIES.contains(&l.as_str()))
+        .cloned()
+        .collect();
+    if !unexpected.is_empty() {
+        return Err(PackageError::UnexpectedDependencies {
+            path: path.to_path_buf(),
+            libraries: unexpected,
+        });
+    }
+    Ok(deps)
 }
 
 /// Contents of `resources/sstruct.cfg` for `n` links: one line `links = N`.
@@ -183,10 +226,11 @@ fn html(s: &str) -> String {
 /// `documentation/index.html` for `n` links: the model, its sign conventions, the joint
 /// numbering, and a table of every variable generated from the same table as the XML.
 pub fn documentation_html(n: usize) -> String {
-    documentation(n, &description::guid(n))
+    documentation(n, &description::guid(n), None)
 }
 
-fn documentation(n: usize, guid: &str) -> String {
+/// The documentation, with a section on the shipped binary when it is known.
+fn documentation(n: usize, guid: &str, binary: Option<&elf::Dependencies>) -> String {
     let table = Table::new(n);
     let defaults = Params::defaults(n);
     let mut s = String::with_capacity(2048 + 260 * table.len());
@@ -250,11 +294,12 @@ the same tip load (&#8776; 3 N), the paper's &#8776; 1.5 % small-angle error and
 paper singles out (t = 0.65&#8211;0.85 s). For N &#8800; 6 the default preloads follow the same design
 rule: every joint yields at the tip load T* = 2.977 N, gravity included.</p>
 
-<h2>Variables</h2>
+{binary}<h2>Variables</h2>
 <table>
 <tr><th>name</th><th>value reference</th><th>type</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>
 "#,
         summary = html(&description::model_summary(n)),
+        binary = binary.map_or(String::new(), binary_section),
         count = table.len(),
     ));
     for v in table.iter() {
@@ -276,10 +321,26 @@ rule: every joint yields at the tip load T* = 2.977 N, gravity included.</p>
     s
 }
 
+/// The documentation's section on the shipped binary: platform, needed libraries, minimum glibc.
+fn binary_section(d: &elf::Dependencies) -> String {
+    let glibc = d
+        .min_glibc()
+        .map_or("none".to_string(), |(a, b)| format!("{a}.{b} or newer"));
+    format!(
+        "<h2>Binary</h2>\n<p><code>{}</code>: x86-64 Linux (FMI platform <code>linux64</code>); \
+         it needs {}; glibc {glibc}.</p>\n\n",
+        binary_entry(),
+        if d.libraries.is_empty() {
+            "no shared library".to_string()
+        } else {
+            format!("only <code>{}</code>", html(&d.libraries.join(", ")))
+        }
+    )
+}
+
 /// Writes the FMU for `n` links to `out_path`, shipping the shared library `lib_path` (the
 /// crate's `libsstruct.so`) as `binaries/linux64/sstruct.so`. Checks `n` first (before building
-/// anything), then that the library is an x86-64 ELF shared object exporting all 34 FMI 2.0 CS
-/// functions. Writes a temporary file beside `out_path` and renames it, so a failed run never
+/// anything), then the library with [`check_library`]. Writes a temporary file beside `out_path` and renames it, so a failed run never
 /// leaves a half-written FMU. Creates the parent directory if needed.
 pub fn write_fmu(n: usize, lib_path: &Path, out_path: &Path) -> Result<FmuSummary, PackageError> {
     let n = description::check_fmu_links(n as u64)?;
@@ -288,11 +349,11 @@ pub fn write_fmu(n: usize, lib_path: &Path, out_path: &Path) -> Result<FmuSummar
         move |source| PackageError::Io { path, source }
     };
     let lib = std::fs::read(lib_path).map_err(io_err(lib_path))?;
-    check_library(lib_path, &lib)?;
+    let binary = check_library(lib_path, &lib)?;
 
     let xml = description::model_description(n);
     let guid = description::guid(n);
-    let docs = documentation(n, &guid);
+    let docs = documentation(n, &guid, Some(&binary));
     let cfg = resource_cfg(n);
     let files: [(String, &[u8], u32); 4] = [
         ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
@@ -337,5 +398,6 @@ pub fn write_fmu(n: usize, lib_path: &Path, out_path: &Path) -> Result<FmuSummar
         entries: files.iter().map(|(name, _, _)| name.clone()).collect(),
         description_bytes: xml.len(),
         fmu_bytes: result?,
+        binary,
     })
 }
