@@ -95,7 +95,11 @@ fn generate_fmi(crate_dir: &Path) -> Result<String, String> {
     };
     // first the types (prefixed), then the functions, whose callback-struct argument is the
     // official struct (the prefixed one is compared with it member by member)
-    let types = config(vec![ItemType::Typedefs, ItemType::Structs, ItemType::Constants]);
+    let types = config(vec![
+        ItemType::Typedefs,
+        ItemType::Structs,
+        ItemType::Constants,
+    ]);
     let mut functions = config(vec![ItemType::Functions]);
     functions.export.rename.insert(
         "fmi2CallbackFunctions".into(),

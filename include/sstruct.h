@@ -71,8 +71,8 @@ typedef enum {
      */
     SSTRUCT_ERR_UNKNOWN_NAME = -2,
     /**
-     * The variable cannot be written now: an output, a calculated parameter, a constant such
-     * as `N`, `time`, or a parameter after `sstruct_initialize`.
+     * The variable cannot be written now: an output, a calculated parameter, `N` (fixed by
+     * `sstruct_new`), `time`, or a parameter after `sstruct_initialize`.
      */
     SSTRUCT_ERR_NOT_SETTABLE = -3,
     /**

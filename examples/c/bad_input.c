@@ -125,7 +125,7 @@ int main(void)
     expect(m, sstruct_set(m, "y_tip", 1.0), SSTRUCT_ERR_NOT_SETTABLE, "output", "set(an output)");
     expect(m, sstruct_set(m, "theta[2]", 0.1), SSTRUCT_ERR_NOT_SETTABLE, "output", "set(an indexed output)");
     expect(m, sstruct_set(m, "h_stable", 1e-6), SSTRUCT_ERR_NOT_SETTABLE, "calculated", "set(a calculated parameter)");
-    expect(m, sstruct_set(m, "N", 7.0), SSTRUCT_ERR_NOT_SETTABLE, "constant", "set(N)");
+    expect(m, sstruct_set(m, "N", 7.0), SSTRUCT_ERR_NOT_SETTABLE, "sstruct_new", "set(N)");
     expect(m, sstruct_set(m, "time", 1.0), SSTRUCT_ERR_NOT_SETTABLE, "independent", "set(time)");
 
     /* ---- invalid values ---- */

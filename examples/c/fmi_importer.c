@@ -4,7 +4,7 @@
  * through the standard API only:
  *
  *   instantiate -> setup experiment -> set impactor -> enter/exit initialization ->
- *   100 doSteps of 1 ms, saving the FMU state after 50 -> set that state and replay 50..100 ->
+ *   100 doSteps of 5 ms, saving the FMU state after 50 (mid-impact) -> set that state and replay 50..100 ->
  *   serialize the state, deserialize it into a new one, set it and replay again ->
  *   a refused doStep (negative step size, logged) -> reset -> initialize again, one step ->
  *   terminate -> free -> unload; then load, instantiate, free and unload three more times.
@@ -153,7 +153,7 @@ static void expect_ok(fmi2Status status, const char *what)
 
 #define STEPS 100
 #define SAVE_AFTER 50
-static const double h = 1e-3;
+static const double h = 5e-3; /* 100 steps: 0.5 s, the impact at 0.225 s included */
 
 /* Steps k = from .. to-1 (from t = k h to (k+1) h), returning y_tip at the end; records y_tip
  * and F_d after each step when the arrays are given. */

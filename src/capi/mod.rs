@@ -23,7 +23,7 @@ use crate::integrate::{substeps, MAX_INTERVAL_SUBSTEPS};
 use crate::model::chain::Chain;
 use crate::model::params::MAX_LINKS;
 use crate::model::statics;
-use crate::variables::{Causality, Family, Unit, Variable, FAMILIES};
+use crate::variables::{Causality, Family, Unit, Var, Variable, FAMILIES};
 use handle::{
     c_doubles, c_name, c_string, non_null, read, shield, status, status_mut, write_doubles,
     NULL_HANDLE_MESSAGE,
@@ -603,6 +603,12 @@ const VERSION: &CStr =
 /// Sets `v` to `value` after the check the C API adds to [`Instance::set_var`]: a parameter
 /// or input must be finite (the others are refused as not settable by `set_var` itself).
 fn set_checked(inst: &mut Instance, v: &Variable, value: f64) -> Result<(), Fail> {
+    if v.family.var == Var::N {
+        return Err(Fail::new(
+            SSTRUCT_ERR_NOT_SETTABLE,
+            "N, the number of links, is fixed when the model is created by sstruct_new",
+        ));
+    }
     let writable = matches!(v.family.causality, Causality::Parameter | Causality::Input);
     if writable && !value.is_finite() {
         return Err(Fail::new(

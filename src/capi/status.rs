@@ -18,8 +18,8 @@ pub enum SstructStatus {
     SSTRUCT_ERR_NULL = -1,
     /// No variable, family or value reference of this name or number (or the name is not UTF-8).
     SSTRUCT_ERR_UNKNOWN_NAME = -2,
-    /// The variable cannot be written now: an output, a calculated parameter, a constant such
-    /// as `N`, `time`, or a parameter after `sstruct_initialize`.
+    /// The variable cannot be written now: an output, a calculated parameter, `N` (fixed by
+    /// `sstruct_new`), `time`, or a parameter after `sstruct_initialize`.
     SSTRUCT_ERR_NOT_SETTABLE = -3,
     /// A value is out of its range: non-finite, a parameter outside its rule (e.g. `m <= 0`),
     /// a Boolean other than 0/1, or a step `dt` that is not finite and > 0.

@@ -79,7 +79,8 @@ pub fn compiler(lang: Lang) -> Option<String> {
 
 /// Compiles `examples/c/<source>` (plus `extra` flags) into `target/tmp/c/<exe>`, with
 /// warnings as errors, against `include/sstruct.h`; links `-lsstruct` when `link_sstruct`.
-/// Returns the executable, or `None` when skipping for lack of a compiler.
+/// Returns the executable, or `None` when skipping for lack of a compiler; panics with the
+/// compiler's output if it fails.
 pub fn build(
     lang: Lang,
     source: &str,
@@ -88,39 +89,52 @@ pub fn build(
     extra: &[&str],
 ) -> Option<PathBuf> {
     let cc = compiler(lang)?;
+    Some(compile(&cc, lang, source, exe, link_sstruct, extra).unwrap_or_else(|e| panic!("{e}")))
+}
+
+/// The compilation of [`build`] with the compiler `cc`: the executable, or the compiler's
+/// complaint.
+pub fn compile(
+    cc: &str,
+    lang: Lang,
+    source: &str,
+    exe: &str,
+    link_sstruct: bool,
+    extra: &[&str],
+) -> Result<PathBuf, String> {
     let out = out_dir().join(exe);
     let src = root().join("examples").join("c").join(source);
-    let mut cmd = Command::new(&cc);
+    let mut cmd = Command::new(cc);
     match lang {
         Lang::C => cmd.args(["-std=c11", "-pedantic"]),
         Lang::Cxx => cmd.args(["-std=c++17"]),
     };
     cmd.args(["-Wall", "-Wextra", "-Werror", "-g", "-O1"])
+        .args(extra)
         .arg("-I")
         .arg(root().join("include"))
         .arg(&src)
         .arg("-o")
-        .arg(&out)
-        .args(extra);
+        .arg(&out);
     if link_sstruct {
         let lib = lib_dir();
         cmd.arg(format!("-L{}", lib.display()))
             .arg("-lsstruct")
             .arg(format!("-Wl,-rpath,{}", lib.display()));
     }
-    cmd.arg("-lm");
-    let o = cmd
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run {cc}: {e}"));
-    assert!(
-        o.status.success(),
-        "compiling {} failed ({:?}):\n{}{}",
-        src.display(),
-        cmd,
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-    Some(out)
+    cmd.args(["-lm", "-ldl"]);
+    let o = cmd.output().map_err(|e| format!("cannot run {cc}: {e}"))?;
+    if o.status.success() {
+        Ok(out)
+    } else {
+        Err(format!(
+            "compiling {} failed ({:?}):\n{}{}",
+            src.display(),
+            cmd,
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        ))
+    }
 }
 
 /// Runs `exe` with `args`; panics with its output unless it exits with status 0.
