@@ -134,6 +134,12 @@ unsafe fn opt_str(p: fmi2String) -> Option<String> {
     }
 }
 
+/// A string argument for a log message: quoted, or `NULL`.
+fn shown(s: &Option<String>) -> String {
+    s.as_ref()
+        .map_or("NULL".to_string(), |s| format!("\"{s}\""))
+}
+
 /// The snapshot behind an `fmi2FMUstate`, if tagged as one.
 unsafe fn snapshot<'a>(s: fmi2FMUstate) -> CallResult<&'a mut Snapshot> {
     match (s as *mut Snapshot).as_mut() {
@@ -222,10 +228,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
     visible: fmi2Boolean,
     loggingOn: fmi2Boolean,
 ) -> fmi2Component {
+    // SAFETY: a non-NULL `functions` points at a valid struct for the duration of the call;
+    // it is copied by value and the pointer is not kept.
+    let callbacks = functions.as_ref().copied();
     let r = catch_unwind(|| {
-        // SAFETY: a non-NULL `functions` points at a valid struct for the duration of the call;
-        // it is copied by value and the pointer is not kept.
-        let callbacks = functions.as_ref().copied();
         let name = opt_str(instanceName);
         let guid = opt_str(fmuGUID);
         let location = opt_str(fmuResourceLocation);
@@ -236,8 +242,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
         );
         log.call(|| {
             format!(
-                "fmi2Instantiate(instanceName = {name:?}, fmuType = {fmuType}, fmuGUID = {guid:?}, \
-                 fmuResourceLocation = {location:?}, visible = {visible}, loggingOn = {loggingOn})"
+                "fmi2Instantiate(instanceName = {}, fmuType = {fmuType}, fmuGUID = {}, \
+                 fmuResourceLocation = {}, visible = {visible}, loggingOn = {loggingOn})",
+                shown(&name),
+                shown(&guid),
+                shown(&location)
             )
         });
         let result = if callbacks.is_none() {
@@ -263,7 +272,14 @@ pub unsafe extern "C" fn fmi2Instantiate(
             }
         }
     });
-    r.unwrap_or(ptr::null_mut())
+    r.unwrap_or_else(|payload| {
+        let msg = format!(
+            "fmi2Instantiate: internal error, no instance was created: {}",
+            panic_text(payload.as_ref())
+        );
+        let _ = catch_unwind(|| Logger::new(callbacks, "sstruct", false).status(fmi2Fatal, &msg));
+        ptr::null_mut()
+    })
 }
 
 /// `fmi2FreeInstance`: destroys the instance, in any state; NULL is ignored.
