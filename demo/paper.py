@@ -38,7 +38,7 @@ import numpy as np  # noqa: E402
 from fmpy import simulate_fmu  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from sstruct_fmpy import Beam, Fmu, cosimulate_drop, run_builtin  # noqa: E402
+from sstruct_fmpy import Beam, Fmu, compare_cosim, cosimulate_drop, run_builtin  # noqa: E402
 
 #: The paper's figures (Section 3.2-3.3) and our reading of them.
 PAPER_IMPACT_TIME = 0.225  # s, Fig. 10 caption
@@ -58,19 +58,22 @@ class Progress:
     def __init__(self, label: str, total: float):
         self.label, self.total, self.last = label, total, -1
         self.t0 = wallclock.perf_counter()
+        self.tty = sys.stderr.isatty()
 
     def __call__(self, done: float, *_args) -> bool:
         pct = int(100 * done / self.total) if self.total else 100
-        if pct != self.last and (pct % 5 == 0 or pct == 100):
+        every = 5 if self.tty else 25  # a log file gets a few lines, a terminal a moving bar
+        if pct != self.last and pct % every == 0:
             self.last = pct
             bar = "#" * (pct // 5) + "." * (20 - pct // 5)
-            sys.stderr.write(f"\r    {self.label:<34} [{bar}] {pct:3d}%")
+            start, end = ("\r", "") if self.tty else ("", "\n")
+            sys.stderr.write(f"{start}    {self.label:<38} [{bar}] {pct:3d}%{end}")
             sys.stderr.flush()
         return True  # FMPy: go on
 
     def done(self) -> None:
         self(self.total)
-        sys.stderr.write(f"  {wallclock.perf_counter() - self.t0:.1f} s\n")
+        sys.stderr.write(f"{'' if self.tty else '    '}  {wallclock.perf_counter() - self.t0:.1f} s\n")
 
 
 def write_csv(path: Path, columns: dict) -> None:
@@ -194,7 +197,7 @@ def fig10_impact(fmu: Fmu, out: Path, interval: float) -> dict:
         ax[2].plot(t, budget[key], label=lab, lw=2.2 if key == "sum" else 1.2, color="k" if key == "sum" else None)
     ax[2].set_ylabel("energy change since t = 0 [J]")
     ax[2].set_xlabel("time t [s]")
-    ax[2].legend(fontsize=9, ncol=3)
+    ax[2].legend(fontsize=9, ncol=3, loc="lower left")
     ax[2].set_title(f"energy budget: the sum stays at 0 within {summary['energy_drift']:.1e} J "
                     f"(of {summary['energy_in']:.3f} J released by the drop)")
     fig.tight_layout()
@@ -347,11 +350,7 @@ def cosim(fmu: Fmu, out: Path, steps, stop_time: float) -> dict:
         bar(2 * j + 1)
         co = cosimulate_drop(fmu, h, stop_time)
         bar(2 * j + 2)
-        err_f = float(np.max(np.abs(co["F_d"] - ref["F_d"])))
-        err_y = float(np.max(np.abs(co["y_tip"] - ref["y_tip"])))
-        # the built-in impactor's force rate: ZOH holds the force for h, i.e. delays it by h/2
-        fdot = float(np.max(np.abs(np.diff(ref["F_d"]) / h)))
-        errors.append({"h": h, "err_F_d": err_f, "err_y_tip": err_y, "max_dF_dt": fdot, "half_h_fdot": 0.5 * h * fdot})
+        errors.append(compare_cosim(ref, co, h))
         every = int(round(1e-3 / h))  # traces on the common 1 ms grid
         traces.setdefault("time", ref["time"][::every])
         traces.setdefault("F_d_builtin", ref["F_d"][::every])
@@ -362,6 +361,8 @@ def cosim(fmu: Fmu, out: Path, steps, stop_time: float) -> dict:
     for a, b in zip(errors, errors[1:]):
         b["order_F_d"] = math.log(a["err_F_d"] / b["err_F_d"]) / math.log(a["h"] / b["h"])
     errors[0]["order_F_d"] = math.nan
+    for e in errors:
+        e["predicted_F_d"] = e["h"] * e["max_dF_dt"]  # tests/python/test_cosim.py argues it
     write_csv(out / "cosim_errors.csv", {key: [e[key] for e in errors] for key in errors[0]})
     write_csv(out / "cosim_traces.csv", traces)
 
@@ -374,15 +375,16 @@ def cosim(fmu: Fmu, out: Path, steps, stop_time: float) -> dict:
     ax[0].set_xlabel("time t [s]")
     ax[0].set_ylabel("cable force $F_d$ [N]")
     ax[0].legend(fontsize=8)
-    ax[0].set_title("first impact")
+    ax[0].set_title("the first impact and the cable going taut again")
     hs = np.array([e["h"] for e in errors])
     ax[1].loglog(hs, [e["err_F_d"] for e in errors], "o-", label="max |ΔF_d| [N]")
     ax[1].loglog(hs, [e["err_y_tip"] * 1e3 for e in errors], "s-", label="max |Δy_tip| [mm]")
-    ax[1].loglog(hs, [e["half_h_fdot"] for e in errors], "k:", label="H/2 · max|dF_d/dt| [N] (ZOH delay)")
+    ax[1].loglog(hs, [e["predicted_F_d"] for e in errors], "k:", label="predicted H · max|dF_d/dt| [N]")
+    ax[1].loglog(hs, [e["event_shift"] * 1e3 for e in errors], "^-", label="cable event shift [ms]")
     ax[1].set_xlabel("communication step H [s]")
     ax[1].legend(fontsize=8)
     ax[1].grid(alpha=0.3, which="both")
-    ax[1].set_title("coupling error vs H: first order (slope 1)")
+    ax[1].set_title("coupling error vs H: first order (slope 1)\n(force error while both cables are in the same phase)")
     fig.suptitle("System-level co-simulation: the drop mass outside the FMU (coupled through T_r, y_tip, v_tip)\n"
                  "vs the built-in impactor — explicit zero-order-hold coupling, error ∝ H")
     fig.tight_layout()
@@ -420,8 +422,36 @@ def summary_rows(impact, small, static, energy, co) -> list[tuple[str, str, str]
         rows.append(("Sec. 2.1", f"joint {r['joint']} E1 / E2 [J], E2/E1", f"{r['E1']:.4f} / {r['E2']:.4f}, {r['E2_over_E1']:.3f}"))
     for e in co["errors"]:
         order = "" if math.isnan(e["order_F_d"]) else f", order {e['order_F_d']:.2f}"
-        rows.append(("co-sim", f"H = {e['h']:g} s: max |dF_d| [N]", f"{e['err_F_d']:.4f}{order}"))
+        rows.append(("co-sim", f"H = {e['h']:g} s: max |dF_d| [N], |dy_tip| [m]",
+                     f"{e['err_F_d']:.4f}{order} (predicted <= {e['predicted_F_d']:.4f}), {e['err_y_tip']:.2e}"))
     return rows
+
+
+SUMMARY_BEGIN = "<!-- BEGIN SUMMARY (written by demo/paper.py --update-docs; do not edit) -->"
+SUMMARY_END = "<!-- END SUMMARY -->"
+
+
+def summary_markdown(rows) -> str:
+    """The summary table as the Markdown block docs/model.md shows."""
+    lines = [SUMMARY_BEGIN, "", "| scenario | quantity | value |", "|---|---|---|"]
+    lines += [f"| {a} | {b.replace('|', chr(92) + '|')} | {c} |" for a, b, c in rows]
+    return "\n".join(lines + ["", SUMMARY_END])
+
+
+def update_docs(out: Path, rows, root: Path) -> None:
+    """Copies the PNGs to docs/figures/ and writes the summary block of docs/model.md."""
+    import shutil
+
+    figures = root / "docs" / "figures"
+    figures.mkdir(parents=True, exist_ok=True)
+    for png in sorted(out.glob("*.png")):
+        shutil.copyfile(png, figures / png.name)
+    doc = root / "docs" / "model.md"
+    text = doc.read_text()
+    head, rest = text.split(SUMMARY_BEGIN.split(" (")[0], 1)
+    _, tail = rest.split(SUMMARY_END, 1)
+    doc.write_text(head + summary_markdown(rows) + tail)
+    print(f"updated {doc} and {figures}/")
 
 
 def main(argv=None) -> int:
@@ -429,6 +459,7 @@ def main(argv=None) -> int:
     ap.add_argument("--fmu", default="fmu/sstruct.fmu", help="the zipped FMU (default fmu/sstruct.fmu)")
     ap.add_argument("--out", default="out", help="output folder for CSV + PNG (default out/)")
     ap.add_argument("--interval", type=float, default=1e-4, help="output interval of the impact run, s")
+    ap.add_argument("--update-docs", action="store_true", help="copy the PNGs and the summary into docs/")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -441,7 +472,7 @@ def main(argv=None) -> int:
         print("[2/5] Fig. 8 — small-angle error")
         small = fig8_small_angle(fmu, impact, out)
         print("[3/5] Fig. 11 — static stiffness")
-        static = fig11_static(fmu, out, np.round(np.arange(-12.0, 12.0 + 1e-9, 0.1), 10))
+        static = fig11_static(fmu, out, np.round(np.arange(-10.0, 6.0 + 1e-9, 0.05), 10))
         print("[4/5] Section 2.1 — energy with and without preload")
         energy = section21_energy(fmu, out)
         print("[5/5] co-simulation — drop mass in the master")
@@ -459,6 +490,8 @@ def main(argv=None) -> int:
     print(f"{'-' * wa}  {'-' * wb}  {'-' * 24}")
     for a, b, c in rows:
         print(f"{a:<{wa}}  {b:<{wb}}  {c}")
+    if args.update_docs:
+        update_docs(out, rows, Path(__file__).resolve().parents[1])
     print(f"\nwrote {len(list(out.glob('*.png')))} PNG and {len(list(out.glob('*.csv')))} CSV files to {out}/ "
           f"in {wallclock.perf_counter() - t0:.1f} s")
     return 0

@@ -16,6 +16,7 @@ Sign conventions are the FMU's (see its modelDescription): y up, angles counter-
 from __future__ import annotations
 
 import ctypes
+import math
 import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -295,6 +296,43 @@ def run_builtin(fmu: Fmu, h_comm: float, stop_time: float, names, parameters=Non
         beam.free()
 
 
+def cable_events(time, f_d) -> list[tuple[float, bool]]:
+    """(time, taut) at each sample where the cable switches between slack (F_d = 0) and taut."""
+    on = np.asarray(f_d) > 0
+    idx = np.nonzero(on[1:] != on[:-1])[0] + 1
+    return [(float(time[i]), bool(on[i])) for i in idx]
+
+
+def compare_cosim(ref: dict, co: dict, h: float) -> dict:
+    """Coupling error of a co-simulation ``co`` against the built-in impactor ``ref`` (same
+    communication points).
+
+    The cable force jumps by ``c_d de/dt`` when the cable goes taut, so in the few samples where
+    one run is taut and the other not the force differs by that jump whatever ``H``; those
+    samples are left out of ``err_F_d`` (the force error while both cables are in the same
+    phase) and measured instead by ``event_shift``, the largest difference in switching times.
+    """
+    same = (ref["F_d"] > 0) == (co["F_d"] > 0)
+    d = np.diff(ref["F_d"])
+    taut_both = (ref["F_d"][1:] > 0) & (ref["F_d"][:-1] > 0)
+    ev_ref, ev_co = cable_events(ref["time"], ref["F_d"]), cable_events(co["time"], co["F_d"])
+    shift = (
+        max(abs(a[0] - b[0]) for a, b in zip(ev_ref, ev_co))
+        if len(ev_ref) == len(ev_co) and all(a[1] == b[1] for a, b in zip(ev_ref, ev_co))
+        else math.inf
+    )
+    return {
+        "h": h,
+        "err_F_d": float(np.max(np.abs(co["F_d"] - ref["F_d"])[same])),
+        "err_y_tip": float(np.max(np.abs(co["y_tip"] - ref["y_tip"]))),
+        "err_peak_F_d": float(abs(co["F_d"].max() - ref["F_d"].max())),
+        "event_shift": float(shift),
+        "events": len(ev_ref),
+        "max_dF_dt": float(np.max(np.abs(d[taut_both])) / h),  # while taut, no jump
+        "max_v_tip": float(np.max(np.abs(ref["v_tip"]))),
+    }
+
+
 def finite(x) -> bool:
     """Whether every value is finite."""
     return bool(np.all(np.isfinite(np.asarray(x, dtype=float))))
@@ -308,6 +346,8 @@ __all__ = [
     "LogMessage",
     "STATUS",
     "cosimulate_drop",
+    "cable_events",
+    "compare_cosim",
     "finite",
     "run_builtin",
     "status_of",

@@ -4,7 +4,7 @@
 #   2. valgrind                    installed if absent (memory checks of the FFI boundary)
 #   3. cargo fmt --check
 #   4. cargo clippy --all-targets -- -D warnings
-#   5. cargo test --release        unit, integration, doc tests (release: the physics tests
+#   5. cargo test --release --no-fail-fast   unit, integration, doc tests (release: the physics tests
 #                                  simulate seconds of a stiff beam, and the FMU needs the
 #                                  release build anyway, so one set of compiled dependencies)
 #   6. cargo run --release --bin sstruct-fmu   packages fmu/sstruct.fmu
@@ -63,7 +63,7 @@ stage "cargo clippy --all-targets -- -D warnings"
 check "cargo clippy" cargo clippy --all-targets -- -D warnings
 
 stage "cargo test --release"
-cargo test --release 2>&1 | tee "$LOG/cargo-test.log"
+cargo test --release --no-fail-fast 2>&1 | tee "$LOG/cargo-test.log"
 rc=${PIPESTATUS[0]}
 read -r cp cf ci < <(awk '/^test result:/ {
         for (i = 1; i <= NF; i++) {

@@ -12,6 +12,7 @@ Generic on purpose (other suites, e.g. test_validate.py, use them too):
 
 from __future__ import annotations
 
+import math
 import os
 import subprocess
 import sys
@@ -86,6 +87,43 @@ def rust_paper_rig(cargo_run, tmp_path_factory):
 def read_csv(path) -> np.ndarray:
     """A CSV with a header row as a numpy structured array, names kept verbatim (``alpha[1]``)."""
     return np.genfromtxt(path, delimiter=",", names=True, deletechars="", dtype=float)
+
+
+def joint_angle(torque: float, m0: float, f: float, k: float) -> float:
+    """The joint angle alpha (rad) at which Eq. 1 (corrected) gives ``torque`` (N m):
+    M(alpha) = (2 M0/pi) atan(f alpha) + k alpha is strictly increasing, so bisection finds it
+    to the last bit. Independent of the Rust code: the test oracle for the static solver."""
+    lo, hi = -10.0, 10.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if 2 * m0 / math.pi * math.atan(f * mid) + k * mid < torque:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def static_tip_height(p: dict, n: int, t_r: float = 0.0, m_r: float = 0.0) -> float:
+    """Tip height y_tip (m) at the static equilibrium under gravity and the tip loads, from
+    MODEL.md's closed form ("Statics"): joint i obeys M_i(alpha_i) = -Mb_i with bending moment
+    Mb_i = T_r (N-i) l + m g l (N-i)^2/2 + M_r; y_l = -(N m g + T_r)/k_gnd_l,
+    theta_1 = -(T_r N l + m g l N^2/2 + M_r)/k_gnd_r; y_tip = y_l + l sum_k theta_k.
+    ``p`` maps the FMU's parameter names (l, m, g, k_gnd_l, k_gnd_r, M0[i], f[i], k[i]) to values."""
+    l, m, g = p["l"], p["m"], p["g"]
+    y_l = -(n * m * g + t_r) / p["k_gnd_l"]
+    theta = -(t_r * n * l + m * g * l * n * n / 2 + m_r) / p["k_gnd_r"]
+    tip = y_l
+    for k in range(1, n + 1):
+        tip += l * theta
+        if k < n:  # joint k between link k and k + 1
+            mb = t_r * (n - k) * l + m * g * l * (n - k) ** 2 / 2 + m_r
+            theta += joint_angle(-mb, p[f"M0[{k}]"], p[f"f[{k}]"], p[f"k[{k}]"])
+    return tip
+
+
+def real_starts(fmu) -> dict:
+    """Start values of every Real variable that has one, by name."""
+    return {name: float(v.start) for name, v in fmu.variables.items() if v.type == "Real" and v.start is not None}
 
 
 @pytest.fixture(scope="session")
