@@ -168,19 +168,9 @@ fn main() {
     let ys = Yardstick::build();
     println!("sstruct RK4 benchmark — Rust vs C yardstick (gcc -O2, libm atan), one run");
     println!(
-        "{:>6} {:>9} {:>6} {:>4} | {:>10} {:>10} | {:>10} {:>10} | {:>7} {:>7} | {:>8} {:>8} | C vs Rust",
-        "N",
-        "h (s)",
-        "steps",
-        "reps",
-        "Rust min",
-        "Rust med",
-        "C min",
-        "C med",
-        "R/C min",
-        "R/C med",
-        "Rust/lnk",
-        "C/lnk",
+        "{:>6} {:>8} {:>5} {:>4} | {:>9} {:>9} | {:>9} {:>9} | {:>7} {:>7} | {:>7} {:>7} | C vs Rust",
+        "N", "h (s)", "steps", "reps", "Rust min", "Rust med", "C min", "C med", "R/C min",
+        "R/C med", "Rust/N", "C/N",
     );
     for n in [6usize, 60, 600, 6000, 60000] {
         if wanted(&n.to_string()) {
@@ -246,7 +236,7 @@ fn bench_steps(ys: &Yardstick, n: usize) {
     let (r, cs) = (stats(tr), stats(tc));
     let per = |d: Duration| d.as_secs_f64() * 1e9 / steps as f64;
     println!(
-        "{:>6} {:>9.2e} {:>6} {:>4} | {:>8.1}ns {:>8.1}ns | {:>8.1}ns {:>8.1}ns | {:>7.3} {:>7.3} | {:>6.2}ns {:>6.2}ns | {}",
+        "{:>6} {:>8.2e} {:>5} {:>4} | {:>7.1}ns {:>7.1}ns | {:>7.1}ns {:>7.1}ns | {:>7.3} {:>7.3} | {:>5.2}ns {:>5.2}ns | {}",
         n,
         h,
         steps,

@@ -262,17 +262,29 @@ impl Chain {
         // Gravity (Eq. 13's (AB)ᵀ mu g): each link's weight m g splits half to each of its nodes.
         let w = self.m * self.g;
         // Joint i (1-based) sits at node i; s_i = (M_i(alpha_i) + c0 alpha_dot_i)/l enters
-        // nodes i−1, i, i+1 with weights −1, +2, −1 (Eq. 13's Eᵀ M̄(E q) + S q̇).
+        // nodes i−1, i, i+1 with weights −1, +2, −1 (Eq. 13's Eᵀ M̄(E q) + S q̇). Three passes
+        // with q[i] holding joint i's partial results: a single fused loop invites LLVM to
+        // pair the alpha and alpha_dot stencils into 2-lane vectors, whose shuffles and spills
+        // around the atan call cost ≈ 15 % at N = 6 (benches/rk4.rs). Same arithmetic either way.
+        // (1) dampers, c0 alpha_dot_i, and their power
         let mut power = 0.0;
+        for i in 1..n {
+            let alpha_dot = (v[i + 1] - 2.0 * v[i] + v[i - 1]) * inv_l;
+            let damping = c0 * alpha_dot;
+            power += damping * alpha_dot;
+            q[i] = damping;
+        }
+        // (2) joint laws, Eq. 1: s_i = (M_i(alpha_i) + c0 alpha_dot_i)/l
+        for i in 1..n {
+            let alpha = (p[i + 1] - 2.0 * p[i] + p[i - 1]) * inv_l;
+            q[i] = (gain[i - 1] * (f[i - 1] * alpha).atan() + k[i - 1] * alpha + q[i]) * inv_l;
+        }
+        // (3) the stencil Eᵀ, in place, plus each link's weight halved onto its two nodes
         let mut s_prev = 0.0; // s_{i−1}
         let mut s_cur = 0.0; // s_i, for the node being assembled
         q[0] = -0.5 * w;
         for i in 1..n {
-            let alpha = (p[i + 1] - 2.0 * p[i] + p[i - 1]) * inv_l;
-            let alpha_dot = (v[i + 1] - 2.0 * v[i] + v[i - 1]) * inv_l;
-            let damping = c0 * alpha_dot;
-            power += damping * alpha_dot;
-            let s = (gain[i - 1] * (f[i - 1] * alpha).atan() + k[i - 1] * alpha + damping) * inv_l;
+            let s = q[i];
             // node i−1 is complete once s_i is known
             q[i - 1] += 2.0 * s_cur - s_prev - s;
             s_prev = s_cur;
