@@ -261,3 +261,53 @@ fn serialize_into_a_too_small_buffer_is_refused() {
     }
     assert!(fmu.last().message.contains("too small"));
 }
+
+#[test]
+fn every_experiment_that_was_accepted_serializes_and_restores() {
+    for (tol_defined, tol) in [(1, 1e-6), (1, f64::NAN), (1, -1.0), (0, f64::NAN)] {
+        let fmu = Fmu::new(2);
+        let st = unsafe { fmi2SetupExperiment(fmu.c, tol_defined, tol, 0.25, 1, 2.0) };
+        let meaningful = tol_defined == 0 || tol > 0.0;
+        assert_eq!(st, if meaningful { fmi2OK } else { fmi2Warning }, "{tol}");
+        let mut s = get_state(&fmu);
+        let bytes = serialize(&fmu, s);
+        let other = Fmu::new(2);
+        let (st, mut s2) = deserialize(&other, &bytes);
+        assert_eq!(st, fmi2OK, "tolerance {tol}: {:?}", other.log());
+        unsafe {
+            assert_eq!(fmi2SetFMUstate(other.c, s2), fmi2OK);
+            assert_eq!(fmi2EnterInitializationMode(other.c), fmi2OK);
+            assert_eq!(fmi2ExitInitializationMode(other.c), fmi2OK);
+        }
+        assert_eq!(other.real("time"), 0.25); // the start time came along
+        assert_eq!(other.step(0.25, 2.0), fmi2Error); // and the stop time
+        unsafe {
+            fmi2FreeFMUstate(fmu.c, &mut s);
+            fmi2FreeFMUstate(other.c, &mut s2);
+        }
+    }
+}
+
+#[test]
+fn a_state_with_a_non_finite_input_restores_and_discards_again() {
+    let fmu = Fmu::new(3);
+    fmu.init(0.0, None);
+    assert_eq!(fmu.step(0.0, 1e-3), fmi2OK);
+    assert_eq!(fmu.set_real("M_r", f64::NEG_INFINITY), fmi2OK);
+    let mut s = get_state(&fmu);
+    let bytes = serialize(&fmu, s);
+    let other = Fmu::new(3);
+    let (st, mut s2) = deserialize(&other, &bytes);
+    assert_eq!(st, fmi2OK, "{:?}", other.log());
+    unsafe { assert_eq!(fmi2SetFMUstate(other.c, s2), fmi2OK) };
+    assert_eq!(other.get_real("M_r").1, f64::NEG_INFINITY);
+    assert_eq!(other.step(1e-3, 1e-3), fmi2Discard);
+    assert!(other
+        .last()
+        .message
+        .contains("input M_r = -inf is not finite"));
+    unsafe {
+        fmi2FreeFMUstate(fmu.c, &mut s);
+        fmi2FreeFMUstate(other.c, &mut s2);
+    }
+}

@@ -168,6 +168,17 @@ impl Component {
                 ));
             }
         }
+        // the tolerance is not used (fixed-step RK4); a meaningless one is dropped, not stored,
+        // so that every stored experiment serializes and restores
+        let (tolerance, outcome) = match tolerance {
+            Some(tol) if !(tol.is_finite() && tol > 0.0) => (
+                None,
+                Outcome::Warning(format!(
+                    "tolerance = {tol} is not a positive finite number; ignored"
+                )),
+            ),
+            t => (t, Outcome::Ok),
+        };
         self.experiment = Experiment {
             tolerance,
             start,
@@ -175,7 +186,7 @@ impl Component {
         };
         self.inst.set_t_start(start);
         self.last_successful_time = start;
-        Ok(Outcome::Ok)
+        Ok(outcome)
     }
 
     /// `fmi2EnterInitializationMode`.

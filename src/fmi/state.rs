@@ -15,7 +15,7 @@
 //! | FMI state code ([`FmiState::code`]) | u8 |
 //! | state vector: count (0 before initialisation, else `2(N+1)+4`) + values | u64 + f64 × count |
 //! | parameters: count + values, every non-constant parameter in value-reference order (Booleans 0/1) | u64 + f64 × count |
-//! | inputs: count + values, in value-reference order | u64 + f64 × count |
+//! | inputs: count + values, in value-reference order (may be non-finite, as set) | u64 + f64 × count |
 //! | start time of the beam (s) | f64 |
 //! | experiment: start (s); stop defined (0/1) + stop (s); tolerance defined (0/1) + tolerance | f64, u8 + f64, u8 + f64 |
 //! | last successful time (s) | f64 |
@@ -215,6 +215,14 @@ impl<'a> Reader<'a> {
     }
     /// A count that must equal one of `allowed`, then that many finite reals.
     fn reals(&mut self, what: &str, allowed: &[usize]) -> Result<Vec<f64>, String> {
+        let v = self.reals_any(what, allowed)?;
+        match v.iter().position(|x| !x.is_finite()) {
+            Some(k) => Err(format!("{what}[{k}] = {} is not finite", v[k])),
+            None => Ok(v),
+        }
+    }
+    /// A count that must equal one of `allowed`, then that many reals, finite or not.
+    fn reals_any(&mut self, what: &str, allowed: &[usize]) -> Result<Vec<f64>, String> {
         let count = self.u64(what)?;
         if !allowed.iter().any(|&a| a as u64 == count) {
             return Err(format!(
@@ -227,7 +235,7 @@ impl<'a> Reader<'a> {
             ));
         }
         (0..count)
-            .map(|k| self.f64(&format!("{what}[{k}]")))
+            .map(|_| Ok(f64::from_le_bytes(self.array(what)?)))
             .collect()
     }
     fn opt(&mut self, what: &str) -> Result<Option<f64>, String> {
@@ -309,7 +317,8 @@ pub fn deserialize(bytes: &[u8], n: usize, guid: &str) -> Result<Snapshot, Strin
             .map_err(|e| format!("parameter {}: {e}", v.name()))?;
     }
     let inputs: Vec<Variable> = saved_inputs(&table).collect();
-    let values = r.reals("inputs", &[inputs.len()])?;
+    // inputs are accepted non-finite (the next step is then discarded), so they restore so too
+    let values = r.reals_any("inputs", &[inputs.len()])?;
     for (v, &x) in inputs.iter().zip(&values) {
         inst.set_var(v, x)
             .map_err(|e| format!("input {}: {e}", v.name()))?;
