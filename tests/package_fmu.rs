@@ -315,7 +315,12 @@ fn the_archive_has_the_fmi_layout_and_the_generated_contents() {
         assert_eq!(html.matches("<tr><td><code>").count(), table.len());
         assert!(html.contains(&description::guid(n)));
         assert!(html.contains("Sign conventions") && html.contains("Joint numbering"));
-        assert!(html.contains("<h2>Binary</h2>"));
+        assert!(html.contains("<h2>Binary</h2>") && html.contains("<h2>Numerics</h2>"));
+        // small beams run with the defaults (h_int = 1e-5 s below h_stable)
+        assert!(
+            package::default_step_warning(n).is_none() == (n <= 50),
+            "{n}"
+        );
         for l in &summary.binary.libraries {
             assert!(html.contains(l.as_str()), "{l}");
         }
@@ -336,6 +341,19 @@ fn sstruct_fmu(args: &[&str]) -> (bool, String, String) {
         String::from_utf8_lossy(&out.stdout).into_owned(),
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
+}
+
+#[test]
+fn a_size_whose_defaults_are_too_stiff_for_the_default_step_is_flagged() {
+    // the design-rule preloads grow with N, and with them the joints' stiffness 2 M0 f/pi
+    let (h_stable, h_int) = package::default_step(1000).unwrap();
+    assert!(h_int > h_stable);
+    let w = package::default_step_warning(1000).unwrap();
+    assert!(w.contains("h_int"), "{w}");
+    let (h_stable, h_int) = package::default_step(6).unwrap();
+    assert!(h_int < h_stable);
+    let html = package::documentation_html(1000);
+    assert!(html.contains("<b>Warning:</b>"));
 }
 
 #[test]

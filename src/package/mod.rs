@@ -213,6 +213,27 @@ pub fn check_library(path: &Path, bytes: &[u8]) -> Result<elf::Dependencies, Pac
     Ok(deps)
 }
 
+/// RK4 stability limit `(h_stable, h_int)` in s of the beam with its default parameters for `n`
+/// links, and the default substep; the FMU refuses to initialise while `h_int > h_stable`.
+pub fn default_step(n: usize) -> Option<(f64, f64)> {
+    let p = Params::defaults(n);
+    let chain = crate::model::chain::Chain::new(&p).ok()?;
+    Some((chain.rk4_stability_limit(), p.h_int))
+}
+
+/// A warning when the default substep `h_int` exceeds the RK4 stability limit of the default
+/// beam for `n` links (the design-rule preloads, and so the joints' stiffness, grow with N).
+pub fn default_step_warning(n: usize) -> Option<String> {
+    let (h_stable, h_int) = default_step(n)?;
+    (h_int > h_stable).then(|| {
+        format!(
+            "with its default parameters the {n}-link beam needs RK4 substeps h_int <= {h_stable:.3e} s \
+             (its stiffest joint mode), but the default h_int is {h_int:e} s: set h_int (or softer \
+             joints, smaller f) before initialising, or fmi2ExitInitializationMode refuses"
+        )
+    })
+}
+
 /// Contents of `resources/sstruct.cfg` for `n` links: one line `links = N`.
 pub fn resource_cfg(n: usize) -> String {
     format!("links = {n}\n")
@@ -294,12 +315,16 @@ the same tip load (&#8776; 3 N), the paper's &#8776; 1.5 % small-angle error and
 paper singles out (t = 0.65&#8211;0.85 s). For N &#8800; 6 the default preloads follow the same design
 rule: every joint yields at the tip load T* = 2.977 N, gravity included.</p>
 
+<h2>Numerics</h2>
+<p>{numerics}</p>
+
 {binary}<h2>Variables</h2>
 <table>
 <tr><th>name</th><th>value reference</th><th>type</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th></tr>
 "#,
         summary = html(&description::model_summary(n)),
         binary = binary.map_or(String::new(), binary_section),
+        numerics = numerics(n),
         count = table.len(),
     ));
     for v in table.iter() {
@@ -319,6 +344,19 @@ rule: every joint yields at the tip load T* = 2.977 N, gravity included.</p>
     }
     s.push_str("</table>\n</body>\n</html>\n");
     s
+}
+
+/// The documentation's paragraph on the step size for the default parameters.
+fn numerics(n: usize) -> String {
+    match (default_step(n), default_step_warning(n)) {
+        (Some((h_stable, h_int)), None) => format!(
+            "With the default parameters the RK4 stability limit of the stiffest mode is \
+             <code>h_stable = {h_stable:.3e} s</code>; the default substep \
+             <code>h_int = {h_int:e} s</code> is below it."
+        ),
+        (_, Some(w)) => format!("<b>Warning:</b> {}.", html(&w)),
+        (None, None) => "The default parameters are invalid for this N.".to_string(),
+    }
 }
 
 /// The documentation's section on the shipped binary: platform, needed libraries, minimum glibc.
