@@ -105,12 +105,27 @@ fn variable_step_sizes() {
             core.get_by_name("y_tip").unwrap().to_bits()
         );
     }
-    for bad in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+    for bad in [0.0, -1e-3, f64::NAN, f64::INFINITY, 1e7, 1e300] {
         let fmu = Fmu::new(2);
         fmu.init(0.0, None);
         assert_eq!(fmu.step(0.0, bad), fmi2Error, "h = {bad}");
         assert!(fmu.last().message.contains("communicationStepSize"));
     }
+    // 1e7 s at h_int = 1e-5 s would be 1e12 substeps, days of work: refused, not hung
+    let fmu = Fmu::new(2);
+    fmu.init(0.0, None);
+    assert_eq!(fmu.step(0.0, 1e7), fmi2Error);
+    assert!(
+        fmu.last()
+            .message
+            .contains("needs 1000000000000 RK4 substeps"),
+        "{}",
+        fmu.last().message
+    );
+    let fmu = Fmu::new(2);
+    let st = unsafe { fmi2SetupExperiment(fmu.c, fmi2True, f64::NAN, 0.0, fmi2False, 0.0) };
+    assert_eq!(st, fmi2Error);
+    assert!(fmu.last().message.contains("tolerance = NaN is not finite"));
 }
 
 #[test]

@@ -264,11 +264,14 @@ fn serialize_into_a_too_small_buffer_is_refused() {
 
 #[test]
 fn every_experiment_that_was_accepted_serializes_and_restores() {
-    for (tol_defined, tol) in [(1, 1e-6), (1, f64::NAN), (1, -1.0), (0, f64::NAN)] {
+    for (tol_defined, tol, status) in [
+        (1, 1e-6, fmi2OK),
+        (1, -1.0, fmi2Warning),
+        (0, f64::NAN, fmi2OK),
+    ] {
         let fmu = Fmu::new(2);
         let st = unsafe { fmi2SetupExperiment(fmu.c, tol_defined, tol, 0.25, 1, 2.0) };
-        let meaningful = tol_defined == 0 || tol > 0.0;
-        assert_eq!(st, if meaningful { fmi2OK } else { fmi2Warning }, "{tol}");
+        assert_eq!(st, status, "{tol}");
         let mut s = get_state(&fmu);
         let bytes = serialize(&fmu, s);
         let other = Fmu::new(2);

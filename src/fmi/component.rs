@@ -9,7 +9,7 @@ use super::machine::FmiState;
 use super::resource;
 use crate::description;
 use crate::instance::Instance;
-use crate::integrate::StepError;
+use crate::integrate::{substeps, StepError};
 use crate::model::params::DEFAULT_LINKS;
 use crate::variables::{Causality, Initial, VarType, Variability, Variable};
 
@@ -33,6 +33,12 @@ pub type CallResult<T = Outcome> = Result<T, String>;
 pub const TIME_RTOL: f64 = 1e-9;
 /// Absolute tolerance on times (s), for times near 0.
 pub const TIME_ATOL: f64 = 1e-12;
+
+/// Most RK4 substeps one `fmi2DoStep` may take: 2^30 ≈ 1.1e9, minutes of computation for a
+/// small beam (a substep of the O(N) chain costs about a microsecond at N = 6), so a master's
+/// absurd step size (say 1e7 s at h_int = 1e-5 s, 1e12 substeps, days) is refused instead of
+/// hanging the host.
+pub const MAX_STEP_SUBSTEPS: u64 = 1 << 30;
 
 /// Whether two times (s) are the same communication point up to [`TIME_RTOL`], [`TIME_ATOL`].
 pub fn same_time(a: f64, b: f64) -> bool {
@@ -168,13 +174,17 @@ impl Component {
                 ));
             }
         }
-        // the tolerance is not used (fixed-step RK4); a meaningless one is dropped, not stored,
-        // so that every stored experiment serializes and restores
+        // the tolerance is not used (fixed-step RK4): a non-finite one is an error like a
+        // non-finite time, a non-positive one is dropped with a warning; what is stored is
+        // always finite, so every experiment serializes and restores
         let (tolerance, outcome) = match tolerance {
-            Some(tol) if !(tol.is_finite() && tol > 0.0) => (
+            Some(tol) if !tol.is_finite() => {
+                return Err(format!("tolerance = {tol} is not finite"));
+            }
+            Some(tol) if tol <= 0.0 => (
                 None,
                 Outcome::Warning(format!(
-                    "tolerance = {tol} is not a positive finite number; ignored"
+                    "tolerance = {tol} is not positive; ignored (RK4 with a fixed substep does not use it)"
                 )),
             ),
             t => (t, Outcome::Ok),
@@ -303,6 +313,15 @@ impl Component {
         if !(h.is_finite() && h > 0.0) {
             return Err(format!(
                 "communicationStepSize = {h} s must be positive and finite"
+            ));
+        }
+        let h_int = self.inst.params().h_int;
+        let n_sub = substeps(h, h_int);
+        if n_sub > MAX_STEP_SUBSTEPS {
+            return Err(format!(
+                "communicationStepSize = {h} s needs {n_sub} RK4 substeps of at most h_int = \
+                 {h_int} s, more than the {MAX_STEP_SUBSTEPS} one step may take (the host would \
+                 hang): use shorter communication steps"
             ));
         }
         let t_end = t + h;
