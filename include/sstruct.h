@@ -197,9 +197,12 @@ int sstruct_step_to(SstructModel *m, double t_end);
 double sstruct_time(const SstructModel *m);
 
 /**
- * Message of the last call on this handle that failed, naming the function and the cause;
- * `""` if the last call succeeded. The pointer stays valid until the next call on the handle
- * (copy it to keep it). For a NULL handle, a fixed message about NULL handles. Never NULL.
+ * Message of the last call on this handle that failed, naming the function and the cause,
+ * e.g. `"sstruct_set: variable y_tip is an output"`; `""` if no call has failed since
+ * `sstruct_new` or `sstruct_reset`. Successful calls leave it unchanged (check return codes to
+ * know whether a call failed). The string is owned by the handle and stays valid until the
+ * next failing call on it, `sstruct_reset` or `sstruct_free`. For a NULL handle, a fixed
+ * message about NULL handles. Never NULL.
  *
  * # Safety
  * `m` is NULL or a live handle.
@@ -355,7 +358,7 @@ SstructModel *sstruct_clone(const SstructModel *m);
 
 /**
  * Back to the state of `sstruct_new` with the same `N`: defaults, zero inputs, time 0, not
- * initialised. Also makes a handle usable again after `SSTRUCT_ERR_PANIC`.
+ * initialised, no error message. Also makes a handle usable again after `SSTRUCT_ERR_PANIC`.
  *
  * # Safety
  * `m` is NULL or a live handle.

@@ -137,3 +137,25 @@ fn header_compiles_and_links_as_cpp() {
     // a downward load bends the tip below the unloaded beam's rest height
     assert!(y_tip < 0.0);
 }
+
+#[test]
+fn distinct_handles_run_in_parallel_threads_independently() {
+    let Some(exe) = build(Lang::C, "threads.c", "threads", true, &["-pthread"]) else {
+        return;
+    };
+    let out = run(&exe, &[]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(field(&text, "identical"), 1.0, "{text}");
+    // the four loads give four different beams: the threads did not all compute one model
+    let y: Vec<&str> = text
+        .lines()
+        .filter(|l| l.starts_with("load "))
+        .map(|l| l.split_whitespace().nth(3).unwrap_or(""))
+        .collect();
+    assert_eq!(y.len(), 4, "{text}");
+    for i in 0..4 {
+        for j in 0..i {
+            assert_ne!(y[i], y[j], "{text}");
+        }
+    }
+}

@@ -26,18 +26,16 @@ static void report(int good, const char *what, const char *detail)
     }
 }
 
-/* `code` is `expected`, and the message of `m` contains `needle` (a non-empty message for an
- * error, "" for success). */
+/* `code` is `expected`; for a failure, the message of `m` also names the function and
+ * contains `needle` (successful calls leave the last failure's message unchanged). */
 static void expect(const SstructModel *m, int code, int expected, const char *needle,
                    const char *what)
 {
     char detail[1024];
     const char *msg = sstruct_last_error(m);
     int good = code == expected && msg != NULL;
-    if (good && expected == SSTRUCT_OK) {
-        good = msg[0] == '\0';
-    } else if (good) {
-        good = msg[0] != '\0' && strstr(msg, needle) != NULL;
+    if (good && expected != SSTRUCT_OK) {
+        good = strncmp(msg, "sstruct_", 8) == 0 && strstr(msg, needle) != NULL;
     }
     snprintf(detail, sizeof detail, "code %d (expected %d), message \"%s\" (expected to contain \"%s\")",
              code, expected, msg ? msg : "(null)", needle);
@@ -91,7 +89,7 @@ int main(void)
         printf("FAIL sstruct_new(6) returned NULL: %s\n", sstruct_last_error(NULL));
         return 1;
     }
-    expect(m, SSTRUCT_OK, SSTRUCT_OK, "", "a fresh handle has no message");
+    expect_true(strcmp(sstruct_last_error(m), "") == 0, "a fresh handle has no message");
 
     /* ---- NULL arguments ---- */
     expect(m, sstruct_set(m, NULL, 1.0), SSTRUCT_ERR_NULL, "name is NULL", "set(NULL name)");
@@ -156,7 +154,8 @@ int main(void)
     /* an inconsistent model is refused at initialisation, naming the parameter */
     expect(m, sstruct_set(m, "h_int", 1e-2), SSTRUCT_OK, "", "set(h_int = 1e-2) is accepted alone");
     expect(m, sstruct_initialize(m), SSTRUCT_ERR_INVALID_MODEL, "h_int", "initialize(h_int above the stability limit)");
-    expect(m, sstruct_set(m, "h_int", 1e-5), SSTRUCT_OK, "", "set(h_int back) succeeds and clears the message");
+    expect(m, sstruct_set(m, "h_int", 1e-5), SSTRUCT_OK, "", "set(h_int back) succeeds");
+    expect_true(strstr(sstruct_last_error(m), "h_int") != NULL, "a success keeps the last failure's message");
 
     expect(m, sstruct_initialize(m), SSTRUCT_OK, "", "initialize");
     expect(m, sstruct_initialize(m), SSTRUCT_ERR_ALREADY_INITIALIZED, "already", "initialize twice");
@@ -186,6 +185,7 @@ int main(void)
 
     /* ---- reset makes it new ---- */
     expect(m, sstruct_reset(m), SSTRUCT_OK, "", "reset");
+    expect_true(strcmp(sstruct_last_error(m), "") == 0, "reset forgets the message");
     expect_true(sstruct_is_initialized(m) == 0 && sstruct_time(m) == 0.0, "reset: not initialised, t = 0");
     expect(m, sstruct_set(m, "M0[2]", 2.0), SSTRUCT_OK, "", "reset: parameters settable again");
 

@@ -29,7 +29,9 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 pub struct SstructModel {
     /// The beam.
     pub(super) inst: Instance,
-    /// Message of the last call, NUL-terminated; empty after a successful call.
+    /// Message of the last failed call, NUL-terminated; empty if none failed since creation or
+    /// `sstruct_reset`. Successful calls leave it alone, so a pointer to it handed out by
+    /// `sstruct_last_error` survives them.
     error: RefCell<CString>,
     /// Set when a call panicked: the panic's message.
     poisoned: RefCell<Option<String>>,
@@ -51,7 +53,7 @@ impl SstructModel {
         }
     }
 
-    /// The last call's message (empty if it succeeded); valid until the next call.
+    /// The last failed call's message (empty if none); valid until the next failing call.
     pub(super) fn last_error(&self) -> *const c_char {
         self.error.borrow().as_ptr()
     }
@@ -80,13 +82,10 @@ impl SstructModel {
         })
     }
 
-    /// Records the outcome of `function` and returns its code.
+    /// Records the outcome of `function` (a failure's message) and returns its code.
     fn finish(&self, function: &str, outcome: Result<(), Fail>) -> c_int {
         match outcome {
-            Ok(()) => {
-                self.clear_error();
-                SstructStatus::SSTRUCT_OK.code()
-            }
+            Ok(()) => SstructStatus::SSTRUCT_OK.code(),
             Err(fail) => {
                 self.set_error(&format!("{function}: {}", fail.message));
                 fail.status.code()
@@ -105,7 +104,8 @@ impl SstructModel {
         SstructStatus::SSTRUCT_ERR_PANIC.code()
     }
 
-    fn clear_error(&self) {
+    /// Forgets the last failure (`sstruct_reset`).
+    pub(super) fn clear_error(&self) {
         if !self.error.borrow().is_empty() {
             *self.error.borrow_mut() = CString::default();
         }

@@ -192,9 +192,12 @@ pub unsafe extern "C" fn sstruct_time(m: *const SstructModel) -> f64 {
     unsafe { read("sstruct_time", m, f64::NAN, |model| Ok(model.inst.time())) }
 }
 
-/// Message of the last call on this handle that failed, naming the function and the cause;
-/// `""` if the last call succeeded. The pointer stays valid until the next call on the handle
-/// (copy it to keep it). For a NULL handle, a fixed message about NULL handles. Never NULL.
+/// Message of the last call on this handle that failed, naming the function and the cause,
+/// e.g. `"sstruct_set: variable y_tip is an output"`; `""` if no call has failed since
+/// `sstruct_new` or `sstruct_reset`. Successful calls leave it unchanged (check return codes to
+/// know whether a call failed). The string is owned by the handle and stays valid until the
+/// next failing call on it, `sstruct_reset` or `sstruct_free`. For a NULL handle, a fixed
+/// message about NULL handles. Never NULL.
 ///
 /// # Safety
 /// `m` is NULL or a live handle.
@@ -548,7 +551,7 @@ pub unsafe extern "C" fn sstruct_clone(m: *const SstructModel) -> *mut SstructMo
 }
 
 /// Back to the state of `sstruct_new` with the same `N`: defaults, zero inputs, time 0, not
-/// initialised. Also makes a handle usable again after `SSTRUCT_ERR_PANIC`.
+/// initialised, no error message. Also makes a handle usable again after `SSTRUCT_ERR_PANIC`.
 ///
 /// # Safety
 /// `m` is NULL or a live handle.
@@ -563,6 +566,7 @@ pub unsafe extern "C" fn sstruct_reset(m: *mut SstructModel) -> c_int {
         status_mut("sstruct_reset", m, |model| {
             model.inst = Instance::new(model.inst.table().links())
                 .map_err(|e| Fail::new(SSTRUCT_ERR_INVALID_MODEL, e.to_string()))?;
+            model.clear_error();
             Ok(())
         })
     }

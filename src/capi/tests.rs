@@ -58,7 +58,7 @@ fn a_panic_is_caught_reported_and_poisons_until_reset() {
         unsafe { sstruct_is_initialized(h.0) },
         SSTRUCT_ERR_PANIC.code()
     );
-    // reset makes it a new model again
+    // reset makes it a new model again, without message
     assert_eq!(unsafe { sstruct_reset(h.0) }, 0);
     assert_eq!(message(h.0), "");
     assert_eq!(unsafe { sstruct_initialize(h.0) }, 0);
@@ -206,14 +206,31 @@ fn get_before_initialize_is_the_provisional_initial_value() {
 }
 
 #[test]
-fn a_successful_call_clears_the_message() {
+fn the_message_is_the_last_failures_until_reset() {
     let h = new(2);
+    assert_eq!(message(h.0), "");
     assert_eq!(
         unsafe { sstruct_set(h.0, c("y_tip").as_ptr(), 0.0) },
         SSTRUCT_ERR_NOT_SETTABLE.code()
     );
+    let kept = unsafe { sstruct_last_error(h.0) };
     assert!(message(h.0).starts_with("sstruct_set: "));
+    // successful calls leave the message, and the pointer to it, alone
     get(h.0, "y_tip");
+    assert!(unsafe { sstruct_time(h.0) } == 0.0);
+    assert_eq!(unsafe { sstruct_last_error(h.0) }, kept);
+    assert!(unsafe { CStr::from_ptr(kept) }
+        .to_str()
+        .unwrap()
+        .contains("y_tip is an output"));
+    // the next failure replaces it; reset forgets it
+    let mut v = 0.0;
+    assert_eq!(
+        unsafe { sstruct_get(h.0, c("nope").as_ptr(), &mut v) },
+        SSTRUCT_ERR_UNKNOWN_NAME.code()
+    );
+    assert!(message(h.0).contains("nope"));
+    assert_eq!(unsafe { sstruct_reset(h.0) }, 0);
     assert_eq!(message(h.0), "");
 }
 

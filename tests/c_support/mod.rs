@@ -1,9 +1,9 @@
 //! Compiling and running the C/C++ programs of `examples/c/` against the real `libsstruct.so`
 //! with the system compiler (shared by the `tests/c_*.rs` test crates).
 //!
-//! - The library: `$SSTRUCT_LIB_DIR`, else `target/<profile>/`, the parent of the `deps/`
-//!   directory holding this test executable (cargo builds the cdylib with the rlib the tests
-//!   link, so it is always current).
+//! - The library: `$SSTRUCT_LIB_DIR`, else `target/<profile>/deps/`, beside this test
+//!   executable, where cargo builds the cdylib together with the rlib the tests link, so it is
+//!   always the current code.
 //! - The compiler: `$CC` / `$CXX`, else `cc` / `c++`. A missing compiler fails the test unless
 //!   `SSTRUCT_SKIP_C=1` says to skip (CI has gcc: a silent skip would hide a broken toolchain).
 //! - Outputs go to `target/tmp/c/`, one file per program and test, so tests can run in parallel.
@@ -27,24 +27,25 @@ pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Directory holding `libsstruct.so`.
+/// Directory holding `libsstruct.so`: `$SSTRUCT_LIB_DIR`, else the `deps/` directory of this
+/// test executable, where cargo builds the cdylib in the same run as the tests. (Not
+/// `target/<profile>/`: cargo copies the library there only on `cargo build`, so that copy may
+/// be missing or stale under `cargo test`.)
 pub fn lib_dir() -> PathBuf {
     if let Some(dir) = std::env::var_os("SSTRUCT_LIB_DIR") {
         return PathBuf::from(dir);
     }
     let exe = std::env::current_exe().expect("test executable path");
-    // target/<profile>/deps/<test>-<hash> → target/<profile>
-    let dir = exe
+    let deps = exe
         .parent()
-        .and_then(Path::parent)
-        .expect("test executable lives in target/<profile>/deps")
+        .expect("the test executable lives in target/<profile>/deps")
         .to_path_buf();
     assert!(
-        dir.join("libsstruct.so").exists(),
+        deps.join("libsstruct.so").exists(),
         "libsstruct.so not found in {} (set SSTRUCT_LIB_DIR)",
-        dir.display()
+        deps.display()
     );
-    dir
+    deps
 }
 
 /// Where compiled programs go.
