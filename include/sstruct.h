@@ -4,7 +4,7 @@
  * FMI 2.0 Co-Simulation FMU `sstruct.fmu`.
  *
  * Usage:
- *     SstructModel *m = sstruct_new(6);             // 6 links, MODEL.md defaults
+ *     SstructModel *m = sstruct_new(6);             // 6 links, defaults of docs/model.md
  *     sstruct_set(m, "impactor", 1);                // parameters before initialisation
  *     if (sstruct_initialize(m) != SSTRUCT_OK) fprintf(stderr, "%s\n", sstruct_last_error(m));
  *     for (int k = 1; k <= 10000; k++) {
@@ -124,9 +124,9 @@ extern "C" {
 
 /**
  * Creates a model of `n_links` links (`n_links - 1` preloaded joints) with the defaults of
- * MODEL.md (Table 1 for 6 links), not yet initialised. Returns NULL if `n_links < 2` or
- * `n_links > SSTRUCT_MAX_LINKS` (refused before anything is allocated). Free it with
- * `sstruct_free`.
+ * `docs/model.md` (Table 1 of the paper for 6 links), not yet initialised. Returns NULL if
+ * `n_links < 2` or `n_links > SSTRUCT_MAX_LINKS` (refused before anything is allocated). Free
+ * it with `sstruct_free`.
  */
 SstructModel *sstruct_new(size_t n_links);
 

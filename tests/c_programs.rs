@@ -159,3 +159,36 @@ fn distinct_handles_run_in_parallel_threads_independently() {
         }
     }
 }
+
+#[test]
+fn static_curve_c_is_the_core_statics() {
+    let Some(exe) = build(Lang::C, "static_curve.c", "static_curve", true, &[]) else {
+        return;
+    };
+    let out = run(&exe, &[]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let points: Vec<(f64, f64)> = text
+        .lines()
+        .filter_map(|l| {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            (w.len() == 4 && w[0] == "T_r").then(|| (w[1].parse().unwrap(), w[3].parse().unwrap()))
+        })
+        .collect();
+    assert_eq!(points.len(), 21, "{text}");
+    let loads: Vec<f64> = points.iter().map(|p| p.0).collect();
+    let chain = sstruct::model::chain::Chain::new(&Params::defaults(6)).unwrap();
+    let core = sstruct::model::statics::stiffness_curve(&chain, &loads, 0.0).unwrap();
+    for ((t, d), p) in points.iter().zip(&core) {
+        // the C API calls this very function (continuation over the same loads)
+        assert_eq!(*d, p.deflection, "T_r = {t}");
+    }
+    // Fig. 11's shape: the deflection decreases with the load through zero at T_r = 0, and the
+    // beam is far softer past the preload (≈3 N) than below it
+    assert!(points.windows(2).all(|w| w[1].1 < w[0].1), "{text}");
+    let soft = field(&text, "stiffness_6N");
+    let stiff = field(&text, "stiffness_2N");
+    assert!(
+        stiff > 10.0 * soft,
+        "stiffness below yield {stiff} N/m, above {soft} N/m"
+    );
+}

@@ -40,9 +40,9 @@ pub const SSTRUCT_MAX_LINKS: usize = 1_000_000;
 const _: () = assert!(SSTRUCT_MAX_LINKS == MAX_LINKS);
 
 /// Creates a model of `n_links` links (`n_links - 1` preloaded joints) with the defaults of
-/// MODEL.md (Table 1 for 6 links), not yet initialised. Returns NULL if `n_links < 2` or
-/// `n_links > SSTRUCT_MAX_LINKS` (refused before anything is allocated). Free it with
-/// `sstruct_free`.
+/// `docs/model.md` (Table 1 of the paper for 6 links), not yet initialised. Returns NULL if
+/// `n_links < 2` or `n_links > SSTRUCT_MAX_LINKS` (refused before anything is allocated). Free
+/// it with `sstruct_free`.
 #[no_mangle]
 pub extern "C" fn sstruct_new(n_links: usize) -> *mut SstructModel {
     shield(ptr::null_mut(), || match Instance::new(n_links) {

@@ -188,7 +188,9 @@ fn static_curve_survives_a_jump_across_the_yield() {
     let chain = Chain::new(&Params::defaults(6)).unwrap();
     for (x, &t) in d.iter().zip(&loads) {
         let alone = statics::stiffness_curve(&chain, &[t], 0.0).unwrap()[0].deflection;
-        assert_eq!(*x, alone, "T_r = {t}");
+        // the same unique equilibrium (V is strictly convex) whichever Newton start reaches
+        // it; 1e-12 m is far below the 1e-4 m deflections and far above Newton's rounding
+        assert!((x - alone).abs() < 1e-12, "T_r = {t}: {x} vs {alone}");
     }
     // an upward load raises the tip
     assert!(d[0] < 0.0 && d[1] > 0.0);
