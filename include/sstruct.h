@@ -279,7 +279,7 @@ int sstruct_get_array(const SstructModel *m, const char *base, double *out, size
 int sstruct_set_array(SstructModel *m, const char *base, const double *values, size_t len);
 
 /**
- * Number of links `N` of the model; 0 for a NULL handle.
+ * Number of links `N` of the model; 0 for a NULL (or poisoned) handle.
  *
  * # Safety
  * `m` is NULL or a live handle.
@@ -288,7 +288,7 @@ size_t sstruct_n_links(const SstructModel *m);
 
 /**
  * Number of variables; their value references are `0 .. n - 1`, in the order of the FMU's
- * `ModelVariables`. 0 for a NULL handle.
+ * `ModelVariables`. 0 for a NULL (or poisoned) handle.
  *
  * # Safety
  * `m` is NULL or a live handle.
@@ -297,8 +297,8 @@ size_t sstruct_n_variables(const SstructModel *m);
 
 /**
  * FMU name of the variable with value reference `vr`, e.g. `"M0[2]"`; NULL (with a message)
- * if `vr >= sstruct_n_variables(m)` or `m` is NULL. The string is owned by the handle and
- * stays valid until the next `sstruct_variable_name` call on it or `sstruct_free`.
+ * if `vr >= sstruct_n_variables(m)` or `m` is NULL or poisoned. The string is owned by the
+ * handle and stays valid until the next `sstruct_variable_name` call on it or `sstruct_free`.
  *
  * # Safety
  * `m` is NULL or a live handle.

@@ -5,7 +5,8 @@
 //!   references; there is no second list of variables here, only [`crate::variables`].
 //! - Every `int` function returns [`SstructStatus::SSTRUCT_OK`] (0) or a negative
 //!   [`SstructStatus`]; `sstruct_last_error` gives the message.
-//! - No panic crosses the boundary and no NULL is dereferenced: see [`handle`].
+//! - No panic crosses the boundary and no NULL is dereferenced: every body runs inside the
+//!   boundary of `src/capi/handle.rs` (NULL guard, `catch_unwind`, poisoning after a panic).
 //! - The header is generated from these doc comments by `build.rs` (cbindgen); it is committed
 //!   as `include/sstruct.h` and `tests/c_header.rs` fails when it is out of date.
 //!
@@ -375,7 +376,7 @@ pub unsafe extern "C" fn sstruct_set_array(
     }
 }
 
-/// Number of links `N` of the model; 0 for a NULL handle.
+/// Number of links `N` of the model; 0 for a NULL (or poisoned) handle.
 ///
 /// # Safety
 /// `m` is NULL or a live handle.
@@ -389,7 +390,7 @@ pub unsafe extern "C" fn sstruct_n_links(m: *const SstructModel) -> usize {
 }
 
 /// Number of variables; their value references are `0 .. n - 1`, in the order of the FMU's
-/// `ModelVariables`. 0 for a NULL handle.
+/// `ModelVariables`. 0 for a NULL (or poisoned) handle.
 ///
 /// # Safety
 /// `m` is NULL or a live handle.
@@ -403,8 +404,8 @@ pub unsafe extern "C" fn sstruct_n_variables(m: *const SstructModel) -> usize {
 }
 
 /// FMU name of the variable with value reference `vr`, e.g. `"M0[2]"`; NULL (with a message)
-/// if `vr >= sstruct_n_variables(m)` or `m` is NULL. The string is owned by the handle and
-/// stays valid until the next `sstruct_variable_name` call on it or `sstruct_free`.
+/// if `vr >= sstruct_n_variables(m)` or `m` is NULL or poisoned. The string is owned by the
+/// handle and stays valid until the next `sstruct_variable_name` call on it or `sstruct_free`.
 ///
 /// # Safety
 /// `m` is NULL or a live handle.
