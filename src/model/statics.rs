@@ -9,6 +9,14 @@
 //! of the integrated equations to rounding. The impactor's cable is slack at release and carries
 //! no load in statics.
 //!
+//! Convergence: Newton is affine invariant and the equations decouple in `q`, so the iterates
+//! are those of one scalar Newton iteration per joint on `M_i(alpha) = −Mb_i`. Started at the
+//! straight beam (`alpha = 0`), each follows a law that is concave on the side of its root, so
+//! it converges monotonically for any load. Started on the far compliant branch of a joint (a
+//! warm start across a sign change of the load), the tangent `k` throws the iterate to the
+//! other branch and Newton can cycle; a warm start that does not converge quickly is therefore
+//! abandoned for the straight-beam start.
+//!
 //! Closed forms (MODEL.md): in the linear model the static equations decouple; joint `i` obeys
 //! `M_i(alpha_i) = −Mb_i` with the bending moment
 //! `Mb_i = T_r (N−i) l + m g l (N−i)²/2 + M_r`, and `y_l = −(N m g + T_r)/k_gnd_l`,
@@ -62,6 +70,8 @@ impl fmt::Display for StaticsError {
 impl std::error::Error for StaticsError {}
 
 const MAX_ITERATIONS: usize = 200;
+/// Iterations a warm start gets before the solver falls back to the straight beam.
+const WARM_ITERATIONS: usize = 30;
 
 /// Total potential energy at node heights `p` under `loads` (J), including the loads' potential
 /// `T_r y_tip + M_r theta_tip`; `−∂V/∂p` is [`Chain::forces`] at zero velocity.
@@ -81,7 +91,8 @@ pub fn potential(chain: &Chain, p: &[f64], loads: Loads) -> f64 {
     v + loads.t_r * p[n] + loads.m_r * (p[n] - p[n - 1]) / l
 }
 
-/// Equilibrium node heights under `loads`, by Newton from `guess` (or from the straight beam).
+/// Equilibrium node heights under `loads`, by Newton from `guess` (or from the straight beam);
+/// a guess that does not converge within a few iterations is replaced by the straight beam.
 pub fn equilibrium(
     chain: &Chain,
     loads: Loads,
@@ -91,10 +102,22 @@ pub fn equilibrium(
         return Err(StaticsError::NotFinite);
     }
     let n = chain.links();
-    let mut p = match guess {
-        Some(g) => g.to_vec(),
-        None => vec![0.0; n + 1],
-    };
+    if let Some(g) = guess.filter(|g| g.len() == n + 1) {
+        if let Ok(sol) = newton(chain, loads, g.to_vec(), WARM_ITERATIONS) {
+            return Ok(sol);
+        }
+    }
+    newton(chain, loads, vec![0.0; n + 1], MAX_ITERATIONS)
+}
+
+/// Newton with backtracking from `p`, at most `max_iterations` iterations.
+fn newton(
+    chain: &Chain,
+    loads: Loads,
+    mut p: Vec<f64>,
+    max_iterations: usize,
+) -> Result<StaticSolution, StaticsError> {
+    let n = chain.links();
     let zero = vec![0.0; n + 1];
     let mut q = vec![0.0; n + 1];
     let mut trial = vec![0.0; n + 1];
@@ -102,7 +125,7 @@ pub fn equilibrium(
     let norm = |v: &[f64]| v.iter().fold(0.0f64, |a, b| a.max(b.abs()));
     chain.forces(&p, &zero, loads.t_r, loads.m_r, &mut q);
     let mut polish = 0;
-    for it in 1..=MAX_ITERATIONS {
+    for it in 1..=max_iterations {
         tangent_stiffness(chain, &p, &mut band);
         let mut delta = q.clone();
         band.factor_and_solve(&mut delta);
@@ -128,12 +151,20 @@ pub fn equilibrium(
             t *= 0.5;
         }
         if !accepted {
-            // no step improves V or the residual: we are at rounding level
-            return Ok(StaticSolution {
-                p,
-                iterations: it,
-                residual: r0,
-            });
+            // No step improves V or the residual: that happens only at rounding level, which
+            // the residual must confirm against the scale of the applied forces.
+            let scale = n as f64 * (chain.m() * chain.g()).abs()
+                + loads.t_r.abs()
+                + loads.m_r.abs() / chain.l()
+                + 1.0;
+            if r0 <= 1e-9 * scale {
+                return Ok(StaticSolution {
+                    p,
+                    iterations: it,
+                    residual: r0,
+                });
+            }
+            break;
         }
         std::mem::swap(&mut p, &mut trial);
         if !p.iter().all(|x| x.is_finite()) {
@@ -152,7 +183,7 @@ pub fn equilibrium(
         }
     }
     Err(StaticsError::NoConvergence {
-        iterations: MAX_ITERATIONS,
+        iterations: max_iterations,
         residual: norm(&q),
     })
 }
@@ -323,4 +354,29 @@ pub fn stiffness_curve(
         guess = sol.p;
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn warm_start_across_a_load_reversal_converges() {
+        // From 5 N down (every joint on its compliant branch) to 2 N up: a plain Newton warm
+        // start cycles between the two compliant branches; the solver must still converge.
+        let params = Params::defaults(6);
+        let chain = Chain::new(&params).unwrap();
+        let down = equilibrium(&chain, Loads { t_r: 5.0, m_r: 0.0 }, None).unwrap();
+        let up = Loads {
+            t_r: -2.0,
+            m_r: 0.0,
+        };
+        let warm = equilibrium(&chain, up, Some(&down.p)).unwrap();
+        let cold = equilibrium(&chain, up, None).unwrap();
+        for (a, b) in warm.p.iter().zip(&cold.p) {
+            assert!((a - b).abs() <= 1e-15, "{a} vs {b}");
+        }
+        let curve = stiffness_curve(&chain, &[5.0, -2.0, 4.0, -5.0], 0.0).unwrap();
+        assert_eq!(curve.len(), 4);
+    }
 }
