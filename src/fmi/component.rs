@@ -76,23 +76,23 @@ pub const COMPONENT_MAGIC: u64 = 0x5353_5452_5543_5446; // "SSTRUCTF"
 #[repr(C)]
 pub struct Component {
     /// [`COMPONENT_MAGIC`] while alive.
-    pub magic: u64,
+    pub(crate) magic: u64,
     /// The beam behind the variable table.
-    pub inst: Instance,
+    pub(crate) inst: Instance,
     /// FMI state-machine state.
-    pub state: FmiState,
+    pub(crate) state: FmiState,
     /// The importer's logger (copied), instance name and debug-logging settings.
-    pub log: Logger,
+    pub(crate) log: Logger,
     /// `loggingOn` as given to `fmi2Instantiate`, restored by `fmi2Reset`.
     logging_on_at_instantiate: bool,
     /// Structure size `N`, read from the resources.
-    pub n: usize,
+    pub(crate) n: usize,
     /// The GUID of this FMU, `description::guid(n)`.
-    pub guid: String,
+    pub(crate) guid: String,
     /// Start, stop, tolerance.
-    pub experiment: Experiment,
+    pub(crate) experiment: Experiment,
     /// Time (s) of the last successful step (or the start), reported after a Discard.
-    pub last_successful_time: f64,
+    pub(crate) last_successful_time: f64,
 }
 
 impl Component {

@@ -45,17 +45,17 @@ pub const SNAPSHOT_MAGIC: u64 = 0x5353_5452_5543_5453; // "SSTRUCTS"
 #[repr(C)]
 pub struct Snapshot {
     /// [`SNAPSHOT_MAGIC`] while alive.
-    pub magic: u64,
+    pub(crate) magic: u64,
     /// Structure size `N`.
-    pub n: usize,
+    pub(crate) n: usize,
     /// The beam.
-    pub inst: Instance,
+    pub(crate) inst: Instance,
     /// FMI state.
-    pub state: FmiState,
+    pub(crate) state: FmiState,
     /// Start, stop, tolerance.
-    pub experiment: Experiment,
+    pub(crate) experiment: Experiment,
     /// Time (s) of the last successful step.
-    pub last_successful_time: f64,
+    pub(crate) last_successful_time: f64,
 }
 
 impl Component {
