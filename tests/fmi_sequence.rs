@@ -258,6 +258,15 @@ fn call_logging_follows_logging_on_and_categories() {
         e.message
     );
     assert_eq!(fmi_support::wrong_env_calls(), 0);
+    // with call logging, every value read or written is logged by name
+    loud.imp.book.clear();
+    assert_eq!(loud.set_real("T_r", 0.5), fmi2OK);
+    let y = loud.real("y_tip");
+    let lines: Vec<String> = loud.log().into_iter().map(|e| e.message).collect();
+    let vr = loud.vr("T_r");
+    assert_eq!(lines[0], "fmi2SetReal(nvr = 1)");
+    assert_eq!(lines[1], format!("  T_r := 0.5 (vr {vr})"));
+    assert_eq!(lines[3], format!("  y_tip = {y} (vr {})", loud.vr("y_tip")));
 
     // only errors: calls are no longer logged, errors still are
     let cats = [c"logStatusError".as_ptr()];

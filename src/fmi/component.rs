@@ -248,6 +248,7 @@ impl Component {
                     v.name()
                 ));
             }
+            self.log.call(|| format!("  {} = {x} (vr {vr})", v.name()));
             out(k, x);
         }
         Ok(Outcome::Ok)
@@ -294,6 +295,7 @@ impl Component {
             let v = self.variable(vr, ty)?;
             self.check_settable(&v)?;
             let x = value(k);
+            self.log.call(|| format!("  {} := {x} (vr {vr})", v.name()));
             self.inst.set_var(&v, x).map_err(|e| e.to_string())?;
         }
         Ok(Outcome::Ok)
