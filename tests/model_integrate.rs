@@ -281,3 +281,24 @@ fn the_stability_limit_is_safe_and_tight_against_the_dense_eigenvalues() {
         );
     }
 }
+
+/// Bit stability: two runs of the impact rig from the same parameters, one through a clone of
+/// a simulation and one through 1 ms communication steps of a fresh one, give bit-identical
+/// states at every shared communication point (nothing depends on addresses, hashing or
+/// threads; the substep of each interval is computed from its own end points).
+#[test]
+fn runs_are_bit_stable() {
+    let a = Simulation::new(Params::paper_rig(), Loads::default(), 0.0).unwrap();
+    let mut b = a.clone();
+    let mut c = Simulation::new(Params::paper_rig(), Loads::default(), 0.0).unwrap();
+    let mut a = a;
+    for k in 1..=300u32 {
+        let t = f64::from(k) * 1e-3;
+        for sim in [&mut a, &mut b, &mut c] {
+            sim.advance_to(t).unwrap();
+        }
+        let bits = |s: &Simulation| s.state().iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&a), bits(&b));
+        assert_eq!(bits(&a), bits(&c));
+    }
+}
