@@ -13,115 +13,12 @@ use sstruct::integrate::{LoadedChain, Rk4};
 use sstruct::model::chain::Chain;
 use sstruct::model::statics;
 use sstruct::{Loads, Params, Simulation};
-use std::ffi::{c_char, c_int, c_long, c_void, CString};
+
+#[path = "support/yardstick.rs"]
+mod yardstick;
 use std::hint::black_box;
-use std::path::PathBuf;
-use std::process::Command;
 use std::time::{Duration, Instant};
-
-type YsNew =
-    unsafe extern "C" fn(c_int, *const f64, *const f64, *const f64, *const f64) -> *mut c_void;
-type YsFree = unsafe extern "C" fn(*mut c_void);
-type YsSteps = unsafe extern "C" fn(*mut c_void, *mut f64, c_long, f64, f64, f64) -> c_long;
-
-/// The C yardstick, compiled and loaded.
-struct Yardstick {
-    new: YsNew,
-    free: YsFree,
-    steps: YsSteps,
-}
-
-impl Yardstick {
-    fn build() -> Yardstick {
-        let src = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("benches/c/yardstick.c");
-        let lib = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("libyardstick.so");
-        let status = Command::new("gcc")
-            .args(["-O2", "-shared", "-fPIC", "-o"])
-            .arg(&lib)
-            .arg(&src)
-            .arg("-lm")
-            .status()
-            .expect("gcc must be installed to build the C yardstick");
-        assert!(status.success(), "gcc failed on {}", src.display());
-        let path = CString::new(lib.to_str().unwrap()).unwrap();
-        // SAFETY: a freshly built shared library of our own; the symbols have the C signatures
-        // declared above (see yardstick.c) and the handle is never closed.
-        unsafe {
-            let handle = libc::dlopen(path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL);
-            assert!(!handle.is_null(), "dlopen {}", lib.display());
-            let sym = |name: &str| {
-                let c = CString::new(name).unwrap();
-                let p = libc::dlsym(handle, c.as_ptr() as *const c_char);
-                assert!(!p.is_null(), "missing symbol {name}");
-                p
-            };
-            Yardstick {
-                new: std::mem::transmute::<*mut c_void, YsNew>(sym("ys_new")),
-                free: std::mem::transmute::<*mut c_void, YsFree>(sym("ys_free")),
-                steps: std::mem::transmute::<*mut c_void, YsSteps>(sym("ys_steps")),
-            }
-        }
-    }
-
-    /// A C chain for `p` (freed on drop).
-    fn chain(&self, p: &Params) -> CChain<'_> {
-        let s = [
-            p.l,
-            p.m,
-            p.j,
-            p.c0,
-            p.g,
-            p.k_gnd_l,
-            p.k_gnd_r,
-            f64::from(u8::from(p.impactor)),
-            p.m_d,
-            p.k_d,
-            p.c_d,
-            p.l_d,
-        ];
-        // SAFETY: the arrays outlive the call; ys_new copies what it keeps.
-        let raw = unsafe {
-            (self.new)(
-                p.n as c_int,
-                s.as_ptr(),
-                p.m0.as_ptr(),
-                p.k.as_ptr(),
-                p.f.as_ptr(),
-            )
-        };
-        assert!(!raw.is_null());
-        CChain { ys: self, raw }
-    }
-}
-
-struct CChain<'a> {
-    ys: &'a Yardstick,
-    raw: *mut c_void,
-}
-
-impl CChain<'_> {
-    /// `steps` RK4 steps in place; returns the steps done.
-    fn steps(&self, x: &mut [f64], steps: usize, h: f64, loads: Loads) -> usize {
-        // SAFETY: x has the chain's state dimension (checked by the caller's layout).
-        unsafe {
-            (self.ys.steps)(
-                self.raw,
-                x.as_mut_ptr(),
-                steps as c_long,
-                h,
-                loads.t_r,
-                loads.m_r,
-            ) as usize
-        }
-    }
-}
-
-impl Drop for CChain<'_> {
-    fn drop(&mut self) {
-        // SAFETY: raw came from ys_new and is freed once.
-        unsafe { (self.ys.free)(self.raw) }
-    }
-}
+use yardstick::Yardstick;
 
 /// Min and median of a set of durations.
 #[derive(Clone, Copy)]
@@ -165,7 +62,7 @@ fn main() {
         .filter(|a| !a.starts_with('-'))
         .collect();
     let wanted = |what: &str| filter.is_empty() || filter.iter().any(|f| f == what);
-    let ys = Yardstick::build();
+    let ys = Yardstick::build().expect("gcc must be installed to build the C yardstick");
     println!("sstruct RK4 benchmark — Rust vs C yardstick (gcc -O2, libm atan), one run");
     println!(
         "{:>6} {:>8} {:>5} {:>4} | {:>9} {:>9} | {:>9} {:>9} | {:>7} {:>7} | {:>7} {:>7} | C vs Rust",
@@ -258,13 +155,19 @@ fn bench_steps(ys: &Yardstick, n: usize) {
 }
 
 /// The paper's impact run: N = 6, impactor on, 1 s at h = 1e-5 s (1e5 RK4 steps).
+///
+/// A 30 ms run is rarely left alone on a shared 2-core machine, so besides the whole run's min
+/// and median it is also timed as 1000 communication intervals of 1 ms (100 steps each, as an
+/// FMU master drives it): the sum over intervals of each interval's minimum over the
+/// repetitions is the undisturbed run time.
 fn bench_impact(ys: &Yardstick) {
     let p = Params::paper_rig();
     let start = Simulation::new(p.clone(), Loads::default(), 0.0).unwrap();
     let c = ys.chain(&p);
     let x0 = start.state().to_vec();
     let reps = 21;
-    let (mut whole, mut comm, mut tc) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut whole, mut tc) = (Vec::new(), Vec::new());
+    let (mut best_r, mut best_c) = (vec![Duration::MAX; 1000], vec![Duration::MAX; 1000]);
     let (mut xr, mut xr2) = (Vec::new(), Vec::new());
     let mut xc = x0.clone();
     for _ in 0..reps {
@@ -274,44 +177,45 @@ fn bench_impact(ys: &Yardstick) {
         whole.push(t.elapsed());
         xr = sim.state().to_vec();
 
-        // as an FMU master drives it: 1000 communication steps of 1 ms
-        let mut sim = start.clone();
-        let t = Instant::now();
-        for k in 1..=1000 {
-            sim.advance_to(f64::from(k) * 1e-3).unwrap();
-        }
-        comm.push(t.elapsed());
-        xr2 = sim.state().to_vec();
-
         xc.copy_from_slice(&x0);
         let t = Instant::now();
         assert_eq!(c.steps(&mut xc, 100_000, 1e-5, Loads::default()), 100_000);
         tc.push(t.elapsed());
+
+        // interval by interval, Rust and C interleaved
+        let mut sim = start.clone();
+        let mut xk = x0.clone();
+        for k in 1..=1000u32 {
+            let t = Instant::now();
+            sim.advance_to(f64::from(k) * 1e-3).unwrap();
+            best_r[k as usize - 1] = best_r[k as usize - 1].min(t.elapsed());
+            let t = Instant::now();
+            c.steps(&mut xk, 100, 1e-5, Loads::default());
+            best_c[k as usize - 1] = best_c[k as usize - 1].min(t.elapsed());
+        }
+        xr2 = sim.state().to_vec();
     }
     let d = rel_diff(&xr, &xc);
     assert!(d <= 1e-12, "impact run: Rust and C differ by {d:e}");
-    let (w, cm, cs) = (stats(whole), stats(comm), stats(tc));
+    let (w, cs) = (stats(whole), stats(tc));
+    let (sum_r, sum_c): (Duration, Duration) = (best_r.iter().sum(), best_c.iter().sum());
     let ms = |d: Duration| d.as_secs_f64() * 1e3;
     println!();
     println!("paper impact run (N = 6, 1 s, h = 1e-5 s, impactor on, {reps} reps):");
     println!(
-        "  Rust advance_to(1.0):        min {:7.2} ms  median {:7.2} ms  ({:.3}× / {:.3}× C)",
+        "  whole run, min / median:      Rust {:6.2} / {:6.2} ms   C {:6.2} / {:6.2} ms   Rust/C {:.3} / {:.3}",
         ms(w.min),
         ms(w.median),
+        ms(cs.min),
+        ms(cs.median),
         ms(w.min) / ms(cs.min),
         ms(w.median) / ms(cs.median)
     );
     println!(
-        "  Rust 1000 × advance_to(1ms): min {:7.2} ms  median {:7.2} ms  ({:.3}× / {:.3}× C)",
-        ms(cm.min),
-        ms(cm.median),
-        ms(cm.min) / ms(cs.min),
-        ms(cm.median) / ms(cs.median)
-    );
-    println!(
-        "  C ys_steps(1e5):             min {:7.2} ms  median {:7.2} ms",
-        ms(cs.min),
-        ms(cs.median)
+        "  1000 × 1 ms, Σ per-interval min: Rust {:6.2} ms   C {:6.2} ms   Rust/C {:.3}",
+        ms(sum_r),
+        ms(sum_c),
+        ms(sum_r) / ms(sum_c)
     );
     println!(
         "  trajectories: Rust vs C {}; 1 ms vs 1 s calls {}; final-state checksum {:016x}",

@@ -18,6 +18,7 @@
 //! dissipated so far (J) and the work done on the beam by the external inputs so far (J). The last
 //! two are integrated with the motion, so the energy balance is checked to integration error.
 
+use super::atan::atan8;
 use super::joint::JointLaw;
 use super::params::{ParamError, Params};
 use std::f64::consts::FRAC_2_PI;
@@ -274,10 +275,24 @@ impl Chain {
             power += damping * alpha_dot;
             q[i] = damping;
         }
-        // (2) joint laws, Eq. 1: s_i = (M_i(alpha_i) + c0 alpha_dot_i)/l
-        for i in 1..n {
-            let alpha = (p[i + 1] - 2.0 * p[i] + p[i - 1]) * inv_l;
-            q[i] = (gain[i - 1] * (f[i - 1] * alpha).atan() + k[i - 1] * alpha + q[i]) * inv_l;
+        // (2) joint laws, Eq. 1: s_i = (M_i(alpha_i) + c0 alpha_dot_i)/l, eight joints at a
+        // time so that their arctangents run as SIMD (model::atan: 8 lanes keep four SSE2
+        // vectors in flight; 2 or 4 lanes were slower at N = 6, AVX2 no faster anywhere)
+        let mut i = 1;
+        while i < n {
+            let lanes = (n - i).min(8);
+            let (mut alpha, mut u) = ([0.0; 8], [0.0; 8]);
+            for j in 0..lanes {
+                let ij = i + j;
+                alpha[j] = (p[ij + 1] - 2.0 * p[ij] + p[ij - 1]) * inv_l;
+                u[j] = f[ij - 1] * alpha[j];
+            }
+            let t = atan8(u);
+            for j in 0..lanes {
+                let ij = i + j;
+                q[ij] = (gain[ij - 1] * t[j] + k[ij - 1] * alpha[j] + q[ij]) * inv_l;
+            }
+            i += 8;
         }
         // (3) the stencil Eᵀ, in place, plus each link's weight halved onto its two nodes
         let mut s_prev = 0.0; // s_{i−1}

@@ -11,6 +11,7 @@
 //! `M0` is the preload torque both require `2 M0 / pi`: for `|f alpha| >> 1` the law tends to
 //! `±M0 + k alpha`, the split elastic field of Fig. 3i.
 
+use super::atan::atan;
 use std::f64::consts::{FRAC_2_PI, PI};
 
 /// One preloaded joint: `M0` in N m, `k` in N m/rad, `f` in 1/rad.
@@ -28,7 +29,7 @@ impl JointLaw {
     /// Torque `M(alpha)` in N m, Eq. 1 (corrected); odd in `alpha`.
     #[inline]
     pub fn torque(&self, alpha: f64) -> f64 {
-        FRAC_2_PI * self.m0 * (self.f * alpha).atan() + self.k * alpha
+        FRAC_2_PI * self.m0 * atan(self.f * alpha) + self.k * alpha
     }
 
     /// Tangent stiffness `dM/dalpha` in N m/rad; its maximum, at `alpha = 0`, is `2 M0 f/pi + k`.
@@ -43,7 +44,7 @@ impl JointLaw {
     #[inline]
     pub fn potential(&self, alpha: f64) -> f64 {
         let fa = self.f * alpha;
-        FRAC_2_PI * self.m0 * (alpha * fa.atan() - (fa * fa).ln_1p() / (2.0 * self.f))
+        FRAC_2_PI * self.m0 * (alpha * atan(fa) - (fa * fa).ln_1p() / (2.0 * self.f))
             + 0.5 * self.k * alpha * alpha
     }
 

@@ -4,6 +4,7 @@
 //! `k`, `f`, `c0`, `k_gnd_l`, `k_gnd_r`, `T_r`, `M_r`; y points up, angles are positive
 //! counter-clockwise, SI units throughout.
 
+pub mod atan;
 pub mod chain;
 pub mod dense;
 pub mod joint;
