@@ -4,7 +4,7 @@
  * FMI 2.0 Co-Simulation FMU `sstruct.fmu`.
  *
  * Usage:
- *     SstructModel *m = sstruct_new(6);             // 6 links, MODEL.md defaults
+ *     SstructModel *m = sstruct_new(6);             // 6 links, defaults of docs/model.md
  *     sstruct_set(m, "impactor", 1);                // parameters before initialisation
  *     if (sstruct_initialize(m) != SSTRUCT_OK) fprintf(stderr, "%s\n", sstruct_last_error(m));
  *     for (int k = 1; k <= 10000; k++) {
@@ -124,9 +124,9 @@ extern "C" {
 
 /**
  * Creates a model of `n_links` links (`n_links - 1` preloaded joints) with the defaults of
- * MODEL.md (Table 1 for 6 links), not yet initialised. Returns NULL if `n_links < 2` or
- * `n_links > SSTRUCT_MAX_LINKS` (refused before anything is allocated). Free it with
- * `sstruct_free`.
+ * `docs/model.md` (Table 1 of the paper for 6 links), not yet initialised. Returns NULL if
+ * `n_links < 2` or `n_links > SSTRUCT_MAX_LINKS` (refused before anything is allocated). Free
+ * it with `sstruct_free`.
  */
 SstructModel *sstruct_new(size_t n_links);
 
@@ -197,9 +197,12 @@ int sstruct_step_to(SstructModel *m, double t_end);
 double sstruct_time(const SstructModel *m);
 
 /**
- * Message of the last call on this handle that failed, naming the function and the cause;
- * `""` if the last call succeeded. The pointer stays valid until the next call on the handle
- * (copy it to keep it). For a NULL handle, a fixed message about NULL handles. Never NULL.
+ * Message of the last call on this handle that failed, naming the function and the cause,
+ * e.g. `"sstruct_set: variable y_tip is an output"`; `""` if no call has failed since
+ * `sstruct_new` or `sstruct_reset`. Successful calls leave it unchanged (check return codes to
+ * know whether a call failed). The string is owned by the handle and stays valid until the
+ * next failing call on it, `sstruct_reset` or `sstruct_free`. For a NULL handle, a fixed
+ * message about NULL handles. Never NULL.
  *
  * # Safety
  * `m` is NULL or a live handle.
@@ -276,7 +279,7 @@ int sstruct_get_array(const SstructModel *m, const char *base, double *out, size
 int sstruct_set_array(SstructModel *m, const char *base, const double *values, size_t len);
 
 /**
- * Number of links `N` of the model; 0 for a NULL handle.
+ * Number of links `N` of the model; 0 for a NULL (or poisoned) handle.
  *
  * # Safety
  * `m` is NULL or a live handle.
@@ -285,7 +288,7 @@ size_t sstruct_n_links(const SstructModel *m);
 
 /**
  * Number of variables; their value references are `0 .. n - 1`, in the order of the FMU's
- * `ModelVariables`. 0 for a NULL handle.
+ * `ModelVariables`. 0 for a NULL (or poisoned) handle.
  *
  * # Safety
  * `m` is NULL or a live handle.
@@ -294,8 +297,8 @@ size_t sstruct_n_variables(const SstructModel *m);
 
 /**
  * FMU name of the variable with value reference `vr`, e.g. `"M0[2]"`; NULL (with a message)
- * if `vr >= sstruct_n_variables(m)` or `m` is NULL. The string is owned by the handle and
- * stays valid until the next `sstruct_variable_name` call on it or `sstruct_free`.
+ * if `vr >= sstruct_n_variables(m)` or `m` is NULL or poisoned. The string is owned by the
+ * handle and stays valid until the next `sstruct_variable_name` call on it or `sstruct_free`.
  *
  * # Safety
  * `m` is NULL or a live handle.
@@ -355,7 +358,7 @@ SstructModel *sstruct_clone(const SstructModel *m);
 
 /**
  * Back to the state of `sstruct_new` with the same `N`: defaults, zero inputs, time 0, not
- * initialised. Also makes a handle usable again after `SSTRUCT_ERR_PANIC`.
+ * initialised, no error message. Also makes a handle usable again after `SSTRUCT_ERR_PANIC`.
  *
  * # Safety
  * `m` is NULL or a live handle.

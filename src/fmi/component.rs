@@ -66,6 +66,8 @@ pub const COMPONENT_MAGIC: u64 = 0x5353_5452_5543_5446; // "SSTRUCTF"
 
 /// An FMU instance (see the module doc).
 #[derive(Debug)]
+// repr(C): the tag is the first 8 bytes, so checking it reads inside any tagged allocation
+#[repr(C)]
 pub struct Component {
     /// [`COMPONENT_MAGIC`] while alive.
     pub magic: u64,
@@ -166,6 +168,17 @@ impl Component {
                 ));
             }
         }
+        // the tolerance is not used (fixed-step RK4); a meaningless one is dropped, not stored,
+        // so that every stored experiment serializes and restores
+        let (tolerance, outcome) = match tolerance {
+            Some(tol) if !(tol.is_finite() && tol > 0.0) => (
+                None,
+                Outcome::Warning(format!(
+                    "tolerance = {tol} is not a positive finite number; ignored"
+                )),
+            ),
+            t => (t, Outcome::Ok),
+        };
         self.experiment = Experiment {
             tolerance,
             start,
@@ -173,7 +186,7 @@ impl Component {
         };
         self.inst.set_t_start(start);
         self.last_successful_time = start;
-        Ok(Outcome::Ok)
+        Ok(outcome)
     }
 
     /// `fmi2EnterInitializationMode`.
