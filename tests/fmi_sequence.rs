@@ -4,6 +4,7 @@
 mod fmi_support;
 
 use fmi_support::{bits, Fmu};
+use sstruct::fmi::component::MAX_STEP_WORK;
 use sstruct::fmi::functions::*;
 use sstruct::fmi::types::*;
 use sstruct::instance::Instance;
@@ -115,13 +116,16 @@ fn variable_step_sizes() {
     let fmu = Fmu::new(2);
     fmu.init(0.0, None);
     assert_eq!(fmu.step(0.0, 1e7), fmi2Error);
-    assert!(
-        fmu.last()
-            .message
-            .contains("needs 1000000000000 RK4 substeps"),
-        "{}",
-        fmu.last().message
-    );
+    let m = fmu.last().message;
+    assert!(m.contains("needs 1000000000000 RK4 substeps"), "{m}");
+    // the bound is on work, substeps × (N + 1): at N = 50 a step just above the largest
+    // allowed one is refused (the allowed one itself is not run here: a minute of work)
+    let fmu = Fmu::new(50);
+    fmu.init(0.0, None);
+    let h_max = (MAX_STEP_WORK / 51) as f64 * 1e-5;
+    assert_eq!(fmu.step(0.0, h_max * 1.001), fmi2Error);
+    let m = fmu.last().message;
+    assert!(m.contains("with N + 1 = 51 nodes"), "{m}");
     let fmu = Fmu::new(2);
     let st = unsafe { fmi2SetupExperiment(fmu.c, fmi2True, f64::NAN, 0.0, fmi2False, 0.0) };
     assert_eq!(st, fmi2Error);

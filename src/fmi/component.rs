@@ -27,18 +27,21 @@ pub enum Outcome {
 /// Result of a safe method: an [`Outcome`], or the reason of an `fmi2Error`.
 pub type CallResult<T = Outcome> = Result<T, String>;
 
-/// Relative tolerance on times (communication points, stop time): importers accumulate
-/// `t += h`, which drifts by a few ulp per step (`0.1 + 2e-17`); 1e-9 relative is 10^7 ulp, far
-/// above that drift and far below any step size a master uses (h_int ≥ 1e-9 s is not meaningful).
+/// Relative tolerance on times (communication points, stop time). Importers accumulate
+/// `t += h`, drifting by up to about one ulp per step (`0.1 + 2.8e-17` after one step of 0.1);
+/// 1e-9 relative is about 4.5e6 ulp, which covers a million accumulated steps, yet a step that
+/// short (below 1e-9 t) is not a distinct communication point for any master.
 pub const TIME_RTOL: f64 = 1e-9;
 /// Absolute tolerance on times (s), for times near 0.
 pub const TIME_ATOL: f64 = 1e-12;
 
-/// Most RK4 substeps one `fmi2DoStep` may take: 2^30 ≈ 1.1e9, minutes of computation for a
-/// small beam (a substep of the O(N) chain costs about a microsecond at N = 6), so a master's
-/// absurd step size (say 1e7 s at h_int = 1e-5 s, 1e12 substeps, days) is refused instead of
-/// hanging the host.
-pub const MAX_STEP_SUBSTEPS: u64 = 1 << 30;
+/// Most work one `fmi2DoStep` may take, in RK4 substeps times nodes `N + 1` (the O(N) chain's
+/// cost per substep is proportional to `N + 1`): 2^28 ≈ 2.7e8. Measured through FMPy on the
+/// 2-core build machine, a substep costs about 1.3 µs at N = 6 and 14 µs at N = 50 (≈ 0.2-0.3
+/// µs per node), so the bound is about a minute of computation: a step of up to ~380 s at N = 6
+/// and h_int = 1e-5 s. A master's absurd step (1e7 s: 1e12 substeps, days) is refused instead
+/// of hanging the host.
+pub const MAX_STEP_WORK: u64 = 1 << 28;
 
 /// Whether two times (s) are the same communication point up to [`TIME_RTOL`], [`TIME_ATOL`].
 pub fn same_time(a: f64, b: f64) -> bool {
@@ -319,11 +322,14 @@ impl Component {
         }
         let h_int = self.inst.params().h_int;
         let n_sub = substeps(h, h_int);
-        if n_sub > MAX_STEP_SUBSTEPS {
+        let nodes = self.n as u64 + 1;
+        if n_sub.saturating_mul(nodes) > MAX_STEP_WORK {
             return Err(format!(
                 "communicationStepSize = {h} s needs {n_sub} RK4 substeps of at most h_int = \
-                 {h_int} s, more than the {MAX_STEP_SUBSTEPS} one step may take (the host would \
-                 hang): use shorter communication steps"
+                 {h_int} s; with N + 1 = {nodes} nodes that is more than the {MAX_STEP_WORK} \
+                 node-substeps one step may take (about a minute; the host would hang): use \
+                 communication steps of at most {:.3e} s",
+                (MAX_STEP_WORK / nodes) as f64 * h_int
             ));
         }
         let t_end = t + h;
