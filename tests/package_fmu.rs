@@ -316,11 +316,9 @@ fn the_archive_has_the_fmi_layout_and_the_generated_contents() {
         assert!(html.contains(&description::guid(n)));
         assert!(html.contains("Sign conventions") && html.contains("Joint numbering"));
         assert!(html.contains("<h2>Binary</h2>") && html.contains("<h2>Numerics</h2>"));
-        // small beams run with the defaults (h_int = 1e-5 s below h_stable)
-        assert!(
-            package::default_step_warning(n).is_none() == (n <= 50),
-            "{n}"
-        );
+        // every size runs with its defaults: h_int below h_stable
+        let (h_stable, h_int) = package::default_step(n).unwrap();
+        assert!(h_int <= h_stable, "{n}: {h_int} > {h_stable}");
         for l in &summary.binary.libraries {
             assert!(html.contains(l.as_str()), "{l}");
         }
@@ -344,16 +342,19 @@ fn sstruct_fmu(args: &[&str]) -> (bool, String, String) {
 }
 
 #[test]
-fn a_size_whose_defaults_are_too_stiff_for_the_default_step_is_flagged() {
-    // the design-rule preloads grow with N, and with them the joints' stiffness 2 M0 f/pi
+fn a_size_whose_paper_step_is_too_large_gets_a_stable_default() {
+    // the design-rule preloads grow with N, and with them the joints' stiffness 2 M0 f/pi: at
+    // 1000 links 1e-5 s is beyond the stiffest mode's limit, so the default step is lowered
     let (h_stable, h_int) = package::default_step(1000).unwrap();
-    assert!(h_int > h_stable);
-    let w = package::default_step_warning(1000).unwrap();
-    assert!(w.contains("h_int"), "{w}");
-    let (h_stable, h_int) = package::default_step(6).unwrap();
-    assert!(h_int < h_stable);
+    assert!(
+        h_int <= h_stable && h_stable < 1e-5,
+        "{h_int} vs {h_stable}"
+    );
     let html = package::documentation_html(1000);
-    assert!(html.contains("<b>Warning:</b>"));
+    assert!(html.contains("lowered from the paper's 1e-5 s"));
+    let (h_stable, h_int) = package::default_step(6).unwrap();
+    assert!(h_int == 1e-5 && h_int < h_stable);
+    assert!(package::documentation_html(6).contains("the paper's step"));
 }
 
 #[test]

@@ -176,9 +176,6 @@ fn run(args: Args) -> Result<(), String> {
         lib.display(),
         s.binary.libraries.join(", ")
     );
-    if let Some(w) = package::default_step_warning(n) {
-        eprintln!("sstruct-fmu: warning: {w}");
-    }
     Ok(())
 }
 

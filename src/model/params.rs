@@ -77,8 +77,24 @@ pub struct Params {
 impl Params {
     /// MODEL.md's defaults for `n` links: Table 1 for `n = 6`; otherwise every joint yields at the
     /// same tip load `T* = 2.977 N`: `M0_i = T* d_i + m g d_i²/(2 l)`, `d_i = (n − i) l`.
+    /// `h_int` is the paper's 1e-5 s wherever RK4 is stable with it; the rule's preloads grow as
+    /// `d_i²`, so beyond about 96 links 1e-5 s exceeds the stability limit of the stiffest mode,
+    /// and the default is then the largest 1-2-5 step below that limit (MODEL.md keeps 1e-5 s for
+    /// every `N`, which would make the defaults refuse to run).
     /// `n` is not checked here; [`Params::validate`] does.
     pub fn defaults(n: usize) -> Params {
+        let mut p = Params::defaults_unchecked_step(n);
+        if let Ok(chain) = super::chain::Chain::new(&p) {
+            let limit = chain.rk4_stability_limit();
+            if p.h_int > limit {
+                p.h_int = step_below(limit);
+            }
+        }
+        p
+    }
+
+    /// MODEL.md's defaults with the paper's `h_int = 1e-5 s` whatever `n`.
+    fn defaults_unchecked_step(n: usize) -> Params {
         let (l, m, g) = (0.100, 0.098, 9.81);
         let joints = n.saturating_sub(1);
         let m0 = if n == DEFAULT_LINKS {
@@ -233,6 +249,22 @@ impl Params {
             _ => unreachable!("RULES names only fields of Params"),
         }
     }
+}
+
+/// The largest step of the series 1, 2, 5 × 10^k (s) not above `limit` (s).
+pub fn step_below(limit: f64) -> f64 {
+    let k = limit.log10().floor() as i32;
+    // written as decimal literals so that e.g. 5e-6 is the double nearest to 5·10⁻⁶
+    let step = |m: u32, k: i32| {
+        format!("{m}e{k}")
+            .parse::<f64>()
+            .unwrap_or(f64::MIN_POSITIVE)
+    };
+    [5, 2, 1]
+        .into_iter()
+        .map(|m| step(m, k))
+        .find(|&h| h <= limit)
+        .unwrap_or_else(|| step(5, k - 1))
 }
 
 /// Refuses a structure size outside `2..=MAX_LINKS`.
@@ -397,6 +429,26 @@ mod tests {
             p.validate().unwrap();
             assert_eq!(p.m0.len(), n - 1);
         }
+    }
+
+    #[test]
+    fn default_step_is_the_papers_where_stable_and_stable_everywhere() {
+        assert_eq!(Params::defaults(6).h_int, 1e-5);
+        assert_eq!(Params::defaults(50).h_int, 1e-5);
+        for n in [100, 600, 3000] {
+            let p = Params::defaults(n);
+            let limit = super::super::chain::Chain::new(&p)
+                .unwrap()
+                .rk4_stability_limit();
+            assert!(
+                p.h_int <= limit && p.h_int > 0.4 * limit,
+                "N = {n}: {} vs {limit}",
+                p.h_int
+            );
+        }
+        assert_eq!(step_below(1.56e-6), 1e-6);
+        assert_eq!(step_below(2.5e-6), 2e-6);
+        assert_eq!(step_below(7e-6), 5e-6);
     }
 
     #[test]

@@ -221,19 +221,6 @@ pub fn default_step(n: usize) -> Option<(f64, f64)> {
     Some((chain.rk4_stability_limit(), p.h_int))
 }
 
-/// A warning when the default substep `h_int` exceeds the RK4 stability limit of the default
-/// beam for `n` links (the design-rule preloads, and so the joints' stiffness, grow with N).
-pub fn default_step_warning(n: usize) -> Option<String> {
-    let (h_stable, h_int) = default_step(n)?;
-    (h_int > h_stable).then(|| {
-        format!(
-            "with its default parameters the {n}-link beam needs RK4 substeps h_int <= {h_stable:.3e} s \
-             (its stiffest joint mode), but the default h_int is {h_int:e} s: set h_int (or softer \
-             joints, smaller f) before initialising, or fmi2ExitInitializationMode refuses"
-        )
-    })
-}
-
 /// Contents of `resources/sstruct.cfg` for `n` links: one line `links = N`.
 pub fn resource_cfg(n: usize) -> String {
     format!("links = {n}\n")
@@ -348,14 +335,23 @@ rule: every joint yields at the tip load T* = 2.977 N, gravity included.</p>
 
 /// The documentation's paragraph on the step size for the default parameters.
 fn numerics(n: usize) -> String {
-    match (default_step(n), default_step_warning(n)) {
-        (Some((h_stable, h_int)), None) => format!(
-            "With the default parameters the RK4 stability limit of the stiffest mode is \
-             <code>h_stable = {h_stable:.3e} s</code>; the default substep \
-             <code>h_int = {h_int:e} s</code> is below it."
-        ),
-        (_, Some(w)) => format!("<b>Warning:</b> {}.", html(&w)),
-        (None, None) => "The default parameters are invalid for this N.".to_string(),
+    match default_step(n) {
+        Some((h_stable, h_int)) => {
+            let chosen = if h_int < 1e-5 {
+                "lowered from the paper's 1e-5 s because the design-rule preloads, and with them \
+                 the joints' stiffness, grow with N"
+            } else {
+                "the paper's step"
+            };
+            format!(
+                "With the default parameters the RK4 stability limit of the stiffest mode is \
+                 <code>h_stable = {h_stable:.3e} s</code>; the default substep \
+                 <code>h_int = {h_int:e} s</code> ({chosen}) is below it. Stiffer joints (larger \
+                 <code>M0</code> or <code>f</code>) lower the limit: initialisation refuses an \
+                 <code>h_int</code> above it and names the limit."
+            )
+        }
+        None => "The default parameters are invalid for this N.".to_string(),
     }
 }
 

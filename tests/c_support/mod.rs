@@ -121,7 +121,11 @@ pub fn compile(
         let lib = lib_dir();
         cmd.arg(format!("-L{}", lib.display()))
             .arg("-lsstruct")
-            .arg(format!("-Wl,-rpath,{}", lib.display()));
+            .arg(format!("-Wl,-rpath,{}", lib.display()))
+            // DT_RPATH, not DT_RUNPATH: cargo test puts target/<profile> on LD_LIBRARY_PATH,
+            // which overrides a RUNPATH and would load a stale copy of the library left there
+            // by an earlier `cargo build`.
+            .arg("-Wl,--disable-new-dtags");
     }
     cmd.args(["-lm", "-ldl"]);
     let o = cmd.output().map_err(|e| format!("cannot run {cc}: {e}"))?;
@@ -142,6 +146,7 @@ pub fn compile(
 pub fn run(exe: &Path, args: &[&str]) -> Output {
     let o = Command::new(exe)
         .args(args)
+        .env_remove("LD_LIBRARY_PATH")
         .output()
         .unwrap_or_else(|e| panic!("cannot run {}: {e}", exe.display()));
     assert!(
