@@ -1,0 +1,1685 @@
+//! Call-sequence fuzzing of the exported FMI 2.0 Co-Simulation functions (issue 6, item 1).
+//!
+//! Random sequences of calls of all 34 `fmi2*` functions, with random and hostile arguments, are
+//! run in-process against the library (through the C ABI of the standard header, exactly as an
+//! importer calls it, with a real printf-style C logger), next to a reference model of the FMI
+//! 2.0 CS state machine (FMI-NOTES §6, the Reference-FMUs' `MASK_fmi2*` table). Invariants
+//! checked after every call:
+//! - no panic escapes (it would abort the test process) and none is even caught: no call
+//!   returns `fmi2Fatal`, which the FMU reserves for a panic caught at the boundary;
+//! - every return is a valid `fmi2Status` of a synchronous FMU (`fmi2OK` … `fmi2Error`);
+//! - a call not allowed in the model's current state returns `fmi2Error`, and every `fmi2Error`
+//!   of a live instance comes with a logged reason and moves the model to the Error state, whose
+//!   restrictions later calls must then respect (the Error state is sticky);
+//! - arguments the standard makes invalid (NULL arrays with `nvr > 0`, unknown or wrongly typed
+//!   value references, non-settable variables, out-of-range parameters, negative/NaN/inf step
+//!   sizes, altered serialized states, absent FMU states) give `fmi2Error` (or `fmi2Discard`
+//!   for steps) where the state allows the call;
+//! - valid calls succeed where the model says they must (valid instantiation, reset,
+//!   terminate, exact serialize/deserialize round trips, in-range parameters), and a restored
+//!   FMU state brings back its FMI state;
+//! - every value read back (outputs, calculated parameters, parameters, status values,
+//!   derivatives) is finite; an input reads back what the master wrote.
+//!
+//! What "freed states" means here: a state is freed with `fmi2FreeFMUstate`, after which the
+//! test passes NULL, or a fresh state, in its place — never the freed pointer, whose use the
+//! standard forbids (no FMU can detect it). FMU states are always freed before their instance.
+//! "nvr mismatch" means `nvr = 0` with NULL or dangling arrays, and NULL arrays with `nvr > 0`;
+//! an `nvr` larger than the caller's arrays is an out-of-bounds read no FMU can detect.
+//!
+//! The number of sequences is `ROBUST_FUZZ_CASES` (default 100 000); the count, the number of
+//! calls, the time taken and the state coverage are printed on stderr (not captured). A
+//! watchdog aborts with the running sequence if one call hangs.
+
+#[path = "robust/fmi2.rs"]
+mod fmi2;
+
+use fmi2::*;
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestCaseError, TestRunner};
+use sstruct::model::params::{rule_of, Rule};
+use sstruct::variables::{Causality, Table, VarType, Variability};
+use std::cell::RefCell;
+use std::collections::BTreeMap;
+use std::ffi::{c_char, c_int, CStr, CString};
+use std::io::Write;
+use std::ptr::{null, null_mut};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+// ---------------------------------------------------------------------------------------------
+// The reference model
+
+/// The FMI 2.0 CS states a synchronous FMU can be in (no StepInProgress/StepCanceled: this FMU
+/// never returns fmi2Pending). Fatal is never expected.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+enum St {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+}
+
+const STATES: [St; 6] = [
+    St::Instantiated,
+    St::InitializationMode,
+    St::StepComplete,
+    St::StepFailed,
+    St::Terminated,
+    St::Error,
+];
+
+/// The 34 functions of FMI 2.0 CS.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+enum F {
+    GetTypesPlatform,
+    GetVersion,
+    SetDebugLogging,
+    Instantiate,
+    FreeInstance,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    SetReal,
+    SetInteger,
+    SetBoolean,
+    SetString,
+    GetFMUstate,
+    SetFMUstate,
+    FreeFMUstate,
+    SerializedFMUstateSize,
+    SerializeFMUstate,
+    DeSerializeFMUstate,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
+}
+
+const ALL_F: [F; 34] = [
+    F::GetTypesPlatform,
+    F::GetVersion,
+    F::SetDebugLogging,
+    F::Instantiate,
+    F::FreeInstance,
+    F::SetupExperiment,
+    F::EnterInitializationMode,
+    F::ExitInitializationMode,
+    F::Terminate,
+    F::Reset,
+    F::GetReal,
+    F::GetInteger,
+    F::GetBoolean,
+    F::GetString,
+    F::SetReal,
+    F::SetInteger,
+    F::SetBoolean,
+    F::SetString,
+    F::GetFMUstate,
+    F::SetFMUstate,
+    F::FreeFMUstate,
+    F::SerializedFMUstateSize,
+    F::SerializeFMUstate,
+    F::DeSerializeFMUstate,
+    F::GetDirectionalDerivative,
+    F::SetRealInputDerivatives,
+    F::GetRealOutputDerivatives,
+    F::DoStep,
+    F::CancelStep,
+    F::GetStatus,
+    F::GetRealStatus,
+    F::GetIntegerStatus,
+    F::GetBooleanStatus,
+    F::GetStringStatus,
+];
+
+impl F {
+    /// Functions that take no instance (or create one).
+    fn stateless(self) -> bool {
+        matches!(self, F::GetTypesPlatform | F::GetVersion | F::Instantiate)
+    }
+}
+
+/// Whether `f` may be called in state `s` (FMI-NOTES §6).
+fn allowed(f: F, s: St) -> bool {
+    use St::*;
+    let states: &[St] = match f {
+        F::GetTypesPlatform | F::GetVersion | F::Instantiate | F::FreeInstance => return true,
+        F::SetDebugLogging
+        | F::Reset
+        | F::GetFMUstate
+        | F::SetFMUstate
+        | F::FreeFMUstate
+        | F::SerializedFMUstateSize
+        | F::SerializeFMUstate
+        | F::DeSerializeFMUstate => &[
+            Instantiated,
+            InitializationMode,
+            StepComplete,
+            StepFailed,
+            Terminated,
+            Error,
+        ],
+        F::SetupExperiment | F::EnterInitializationMode => &[Instantiated],
+        F::ExitInitializationMode => &[InitializationMode],
+        F::GetReal | F::GetInteger | F::GetBoolean | F::GetString | F::GetDirectionalDerivative => {
+            &[
+                InitializationMode,
+                StepComplete,
+                StepFailed,
+                Terminated,
+                Error,
+            ]
+        }
+        F::SetReal | F::SetInteger | F::SetBoolean | F::SetString | F::SetRealInputDerivatives => {
+            &[Instantiated, InitializationMode, StepComplete]
+        }
+        F::GetRealOutputDerivatives => &[StepComplete, StepFailed, Terminated, Error],
+        F::DoStep => &[StepComplete],
+        F::CancelStep => &[],
+        F::GetStatus
+        | F::GetRealStatus
+        | F::GetIntegerStatus
+        | F::GetBooleanStatus
+        | F::GetStringStatus => &[StepComplete, StepFailed, Terminated],
+        F::Terminate => &[StepComplete, StepFailed],
+    };
+    states.contains(&s)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Operations
+
+/// Instance slot: 0 (N = 6), 1 (N = 2), or 2 = the NULL component.
+type Slot = usize;
+const NULL_SLOT: Slot = 2;
+/// FMU-state slots per instance.
+const STATE_SLOTS: usize = 3;
+
+#[derive(Clone, Debug)]
+enum Op {
+    Platform,
+    Instantiate {
+        slot: Slot,
+        variant: u8,
+        flags: u8,
+    },
+    Free {
+        slot: Slot,
+    },
+    Debug {
+        slot: Slot,
+        on: bool,
+        cats: u8,
+    },
+    Setup {
+        slot: Slot,
+        tol: u8,
+        start: u8,
+        stop_def: bool,
+        stop: u8,
+    },
+    Enter {
+        slot: Slot,
+    },
+    Exit {
+        slot: Slot,
+    },
+    Terminate {
+        slot: Slot,
+    },
+    Reset {
+        slot: Slot,
+    },
+    Get {
+        slot: Slot,
+        ty: u8,
+        sel: u8,
+        pick: u16,
+    },
+    Set {
+        slot: Slot,
+        ty: u8,
+        target: u8,
+        value: u8,
+        pick: u16,
+    },
+    GetState {
+        slot: Slot,
+        into: usize,
+        null: bool,
+    },
+    SetState {
+        slot: Slot,
+        from: usize,
+    },
+    FreeState {
+        slot: Slot,
+        which: usize,
+        null: bool,
+    },
+    SerSize {
+        slot: Slot,
+        which: usize,
+        null: bool,
+    },
+    Serialize {
+        slot: Slot,
+        which: usize,
+        buf: u8,
+    },
+    DeSer {
+        slot: Slot,
+        blob: u8,
+        mutation: u8,
+        pos: u32,
+        into: usize,
+    },
+    DirDer {
+        slot: Slot,
+        variant: u8,
+    },
+    InDer {
+        slot: Slot,
+        variant: u8,
+    },
+    OutDer {
+        slot: Slot,
+        variant: u8,
+    },
+    Step {
+        slot: Slot,
+        t: u8,
+        h: u8,
+        noset: bool,
+    },
+    Cancel {
+        slot: Slot,
+    },
+    Status {
+        slot: Slot,
+        f: u8,
+        kind: u8,
+        null: bool,
+    },
+}
+
+fn slot() -> impl Strategy<Value = Slot> {
+    prop_oneof![12 => Just(0usize), 6 => Just(1usize), 1 => Just(NULL_SLOT)]
+}
+
+fn op() -> impl Strategy<Value = Op> {
+    let st = 0..STATE_SLOTS;
+    prop_oneof![
+        1 => Just(Op::Platform),
+        6 => (slot(), any::<u8>(), any::<u8>())
+            .prop_map(|(slot, variant, flags)| Op::Instantiate { slot, variant, flags }),
+        1 => slot().prop_map(|slot| Op::Free { slot }),
+        1 => (slot(), any::<bool>(), any::<u8>())
+            .prop_map(|(slot, on, cats)| Op::Debug { slot, on, cats }),
+        3 => (slot(), any::<u8>(), any::<u8>(), any::<bool>(), any::<u8>()).prop_map(
+            |(slot, tol, start, stop_def, stop)| Op::Setup { slot, tol, start, stop_def, stop }
+        ),
+        5 => slot().prop_map(|slot| Op::Enter { slot }),
+        5 => slot().prop_map(|slot| Op::Exit { slot }),
+        1 => slot().prop_map(|slot| Op::Terminate { slot }),
+        2 => slot().prop_map(|slot| Op::Reset { slot }),
+        8 => (slot(), 0u8..4, any::<u8>(), any::<u16>())
+            .prop_map(|(slot, ty, sel, pick)| Op::Get { slot, ty, sel, pick }),
+        8 => (slot(), 0u8..4, any::<u8>(), any::<u8>(), any::<u16>()).prop_map(
+            |(slot, ty, target, value, pick)| Op::Set { slot, ty, target, value, pick }
+        ),
+        3 => (slot(), st.clone(), any::<bool>())
+            .prop_map(|(slot, into, null)| Op::GetState { slot, into, null }),
+        3 => (slot(), st.clone()).prop_map(|(slot, from)| Op::SetState { slot, from }),
+        2 => (slot(), st.clone(), any::<bool>())
+            .prop_map(|(slot, which, null)| Op::FreeState { slot, which, null }),
+        1 => (slot(), st.clone(), any::<bool>())
+            .prop_map(|(slot, which, null)| Op::SerSize { slot, which, null }),
+        3 => (slot(), st.clone(), any::<u8>())
+            .prop_map(|(slot, which, buf)| Op::Serialize { slot, which, buf }),
+        3 => (slot(), any::<u8>(), any::<u8>(), any::<u32>(), st).prop_map(
+            |(slot, blob, mutation, pos, into)| Op::DeSer { slot, blob, mutation, pos, into }
+        ),
+        1 => (slot(), any::<u8>()).prop_map(|(slot, variant)| Op::DirDer { slot, variant }),
+        1 => (slot(), any::<u8>()).prop_map(|(slot, variant)| Op::InDer { slot, variant }),
+        1 => (slot(), any::<u8>()).prop_map(|(slot, variant)| Op::OutDer { slot, variant }),
+        12 => (slot(), any::<u8>(), any::<u8>(), any::<bool>())
+            .prop_map(|(slot, t, h, noset)| Op::Step { slot, t, h, noset }),
+        1 => slot().prop_map(|slot| Op::Cancel { slot }),
+        3 => (slot(), 0u8..5, any::<u8>(), any::<bool>())
+            .prop_map(|(slot, f, kind, null)| Op::Status { slot, f, kind, null }),
+    ]
+}
+
+// ---------------------------------------------------------------------------------------------
+// The fixed environment: resources, value references
+
+/// Everything a sequence needs that does not change: one resources folder per N, and hostile
+/// ones.
+struct Env {
+    ns: [usize; 2],
+    uris: [CString; 2],
+    guids: [CString; 2],
+    tables: [Table; 2],
+    /// `resources/sstruct.cfg` claiming 10⁹ links.
+    absurd_uri: CString,
+    absurd_guid: CString,
+    /// `resources/sstruct.cfg` with garbage in it.
+    garbage_uri: CString,
+    /// A folder that does not exist.
+    missing_uri: CString,
+    logger: Logger,
+}
+
+impl Env {
+    fn new() -> Env {
+        let ns = [6, 2];
+        let dirs = ns.map(|n| unpacked_fmu("fuzz", n));
+        let bad = |name: &str, cfg: &[u8]| {
+            let d = scratch(&format!("fuzz-{name}")).join("resources");
+            std::fs::create_dir_all(&d).unwrap();
+            std::fs::write(d.join(sstruct::description::RESOURCE_FILE), cfg).unwrap();
+            CString::new(file_uri(&d)).unwrap()
+        };
+        Env {
+            ns,
+            uris: [resource_uri(&dirs[0]), resource_uri(&dirs[1])],
+            guids: [guid(ns[0]), guid(ns[1])],
+            tables: ns.map(Table::new),
+            absurd_uri: bad("absurd", b"links = 1000000000\n"),
+            absurd_guid: guid(1_000_000_000),
+            garbage_uri: bad("garbage", b"\xff\x00links = = -3 %s%n\n"),
+            missing_uri: CString::new(file_uri(&scratch("fuzz-missing").join("nowhere"))).unwrap(),
+            logger: c_logger(),
+        }
+    }
+}
+
+/// How a variable of table `t` may be written in state `s` (the model's view, from the table and
+/// `RULES`): `None` = must be refused whatever the value.
+fn set_rule(t: &Table, vr: u32, s: St) -> Option<SetRule> {
+    let v = t.by_vr(vr).ok()?;
+    let fam = v.family;
+    match fam.causality {
+        Causality::Input => Some(SetRule::Input),
+        Causality::Parameter if fam.variability != Variability::Constant => {
+            if matches!(s, St::Instantiated | St::InitializationMode) {
+                Some(match fam.ty {
+                    VarType::Boolean => SetRule::Boolean,
+                    _ => SetRule::Real(rule_of(fam.name)),
+                })
+            } else {
+                None
+            }
+        }
+        _ => None,
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+enum SetRule {
+    Input,
+    Boolean,
+    Real(Rule),
+}
+
+// ---------------------------------------------------------------------------------------------
+// The world of one sequence
+
+#[derive(Clone, Copy)]
+struct Saved {
+    ptr: FmuState,
+    st: St,
+    time: f64,
+}
+
+const NO_STATE: Saved = Saved {
+    ptr: null_mut(),
+    st: St::Error,
+    time: 0.0,
+};
+
+struct Inst {
+    c: Component,
+    st: St,
+    /// Log sink; `None` when instantiated without a logger.
+    sink: Option<Box<Sink>>,
+    /// Start time given to fmi2SetupExperiment.
+    start: f64,
+    /// Current communication point as the model knows it.
+    time: f64,
+    /// The `t` of the last fmi2DoStep that returned fmi2Discard.
+    last_good: Option<f64>,
+    states: [Saved; STATE_SLOTS],
+}
+
+struct Blob {
+    bytes: Vec<u8>,
+    n: usize,
+    st: St,
+    time: f64,
+}
+
+/// What a call's status must be.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Expect {
+    /// Any valid status.
+    Any,
+    /// `fmi2Error`.
+    Error,
+    /// `fmi2OK` or `fmi2Warning`.
+    Success,
+    /// Not `fmi2OK`/`fmi2Warning` (an error or, for a step, a discard).
+    Refused,
+}
+
+type R = Result<(), TestCaseError>;
+
+fn fail(msg: String) -> TestCaseError {
+    TestCaseError::fail(msg)
+}
+
+struct World<'e> {
+    env: &'e Env,
+    slots: [Option<Inst>; 2],
+    blobs: Vec<Blob>,
+    stats: &'e RefCell<Stats>,
+}
+
+#[derive(Default)]
+struct Stats {
+    calls: u64,
+    coverage: BTreeMap<(F, Option<St>), u64>,
+    statuses: [u64; 6],
+}
+
+impl<'e> World<'e> {
+    fn new(env: &'e Env, stats: &'e RefCell<Stats>) -> Self {
+        World {
+            env,
+            slots: [None, None],
+            blobs: Vec::new(),
+            stats,
+        }
+    }
+
+    /// The component and model state of `slot` (NULL and `None` when empty or the NULL slot);
+    /// clears its log and records the coverage of `f`.
+    fn begin(&mut self, f: F, slot: Slot) -> (Component, Option<St>) {
+        let (c, st) = match self.slots.get_mut(slot).and_then(Option::as_mut) {
+            Some(i) => {
+                if let Some(s) = i.sink.as_mut() {
+                    s.clear();
+                }
+                (i.c, Some(i.st))
+            }
+            None => (null_mut(), None),
+        };
+        let mut stats = self.stats.borrow_mut();
+        stats.calls += 1;
+        *stats.coverage.entry((f, st)).or_default() += 1;
+        (c, st)
+    }
+
+    /// Checks `status` of `f` on `slot` (model state `st`) against `expect`, and applies the
+    /// generic effects: an error moves the instance to the Error state.
+    fn end(&mut self, f: F, slot: Slot, st: Option<St>, status: Status, expect: Expect) -> R {
+        self.stats.borrow_mut().statuses[status.clamp(0, 5) as usize] += 1;
+        let log = self.log(slot);
+        if !(OK..=ERROR).contains(&status) {
+            return Err(fail(format!(
+                "{f:?} in {st:?} returned {status} (fmi2Fatal means a caught panic); log:\n{log}"
+            )));
+        }
+        let expect = match st {
+            None => Expect::Error,
+            Some(s) if !allowed(f, s) => Expect::Error,
+            _ => expect,
+        };
+        let ok = match expect {
+            Expect::Any => true,
+            Expect::Error => status == ERROR,
+            Expect::Success => status <= WARNING,
+            Expect::Refused => status > WARNING,
+        };
+        if !ok {
+            return Err(fail(format!(
+                "{f:?} in {st:?}: expected {expect:?}, got status {status}; log:\n{log}"
+            )));
+        }
+        if let (Some(_), Some(i)) = (st, self.slots.get_mut(slot).and_then(Option::as_mut)) {
+            if status == ERROR {
+                if let Some(s) = &i.sink {
+                    if s.count == 0 {
+                        return Err(fail(format!(
+                            "{f:?} in {st:?} returned fmi2Error without logging a reason"
+                        )));
+                    }
+                }
+                i.st = St::Error;
+            }
+        }
+        Ok(())
+    }
+
+    fn log(&self, slot: Slot) -> String {
+        self.slots
+            .get(slot)
+            .and_then(Option::as_ref)
+            .and_then(|i| i.sink.as_ref())
+            .map_or_else(String::new, |s| s.text())
+    }
+
+    fn inst(&mut self, slot: Slot) -> Option<&mut Inst> {
+        self.slots.get_mut(slot).and_then(Option::as_mut)
+    }
+
+    fn n_of(&self, slot: Slot) -> usize {
+        self.env.ns[slot.min(1)]
+    }
+
+    fn table(&self, slot: Slot) -> &'e Table {
+        &self.env.tables[slot.min(1)]
+    }
+
+    fn run(&mut self, op: &Op) -> R {
+        match *op {
+            Op::Platform => self.platform(),
+            Op::Instantiate {
+                slot,
+                variant,
+                flags,
+            } => self.instantiate(slot, variant, flags),
+            Op::Free { slot } => self.free(slot),
+            Op::Debug { slot, on, cats } => self.debug(slot, on, cats),
+            Op::Setup {
+                slot,
+                tol,
+                start,
+                stop_def,
+                stop,
+            } => self.setup(slot, tol, start, stop_def, stop),
+            Op::Enter { slot } => self.transition(slot, F::EnterInitializationMode),
+            Op::Exit { slot } => self.transition(slot, F::ExitInitializationMode),
+            Op::Terminate { slot } => self.transition(slot, F::Terminate),
+            Op::Reset { slot } => self.transition(slot, F::Reset),
+            Op::Get {
+                slot,
+                ty,
+                sel,
+                pick,
+            } => self.get(slot, ty, sel, pick),
+            Op::Set {
+                slot,
+                ty,
+                target,
+                value,
+                pick,
+            } => self.set(slot, ty, target, value, pick),
+            Op::GetState { slot, into, null } => self.get_state(slot, into, null),
+            Op::SetState { slot, from } => self.set_state(slot, from),
+            Op::FreeState { slot, which, null } => self.free_state(slot, which, null),
+            Op::SerSize { slot, which, null } => self.ser_size(slot, which, null),
+            Op::Serialize { slot, which, buf } => self.serialize(slot, which, buf),
+            Op::DeSer {
+                slot,
+                blob,
+                mutation,
+                pos,
+                into,
+            } => self.deserialize(slot, blob, mutation, pos, into),
+            Op::DirDer { slot, variant } => self.dir_der(slot, variant),
+            Op::InDer { slot, variant } => self.in_der(slot, variant),
+            Op::OutDer { slot, variant } => self.out_der(slot, variant),
+            Op::Step { slot, t, h, noset } => self.step(slot, t, h, noset),
+            Op::Cancel { slot } => {
+                let (c, st) = self.begin(F::CancelStep, slot);
+                // SAFETY: c is NULL or live.
+                let s = unsafe { fmi2CancelStep(c) };
+                self.end(F::CancelStep, slot, st, s, Expect::Error)
+            }
+            Op::Status {
+                slot,
+                f,
+                kind,
+                null,
+            } => self.status(slot, f, kind, null),
+        }
+    }
+
+    fn platform(&mut self) -> R {
+        for (f, want) in [(F::GetTypesPlatform, "default"), (F::GetVersion, "2.0")] {
+            self.begin(f, NULL_SLOT);
+            // SAFETY: no arguments; the result is a static C string.
+            let p = unsafe {
+                if f == F::GetVersion {
+                    fmi2GetVersion()
+                } else {
+                    fmi2GetTypesPlatform()
+                }
+            };
+            // SAFETY: checked non-NULL, NUL-terminated per the standard.
+            if p.is_null() || unsafe { CStr::from_ptr(p) }.to_str() != Ok(want) {
+                return Err(fail(format!("{f:?} did not return \"{want}\"")));
+            }
+        }
+        Ok(())
+    }
+
+    fn instantiate(&mut self, slot: Slot, variant: u8, flags: u8) -> R {
+        if slot == NULL_SLOT {
+            return Ok(());
+        }
+        if self.slots[slot].is_some() {
+            self.free(slot)?;
+        }
+        self.begin(F::Instantiate, NULL_SLOT);
+        let env = self.env;
+        let k = slot;
+        let mut sink = Sink::new();
+        let good_cb = Callbacks {
+            logger: Some(env.logger),
+            allocate_memory: None,
+            free_memory: None,
+            step_finished: None,
+            component_environment: &mut *sink as *mut Sink as *mut std::ffi::c_void,
+        };
+        let no_logger = Callbacks {
+            logger: None,
+            ..good_cb
+        };
+        let name_ok = c"fuzz %s%n%d";
+        let (mut name, mut ty, mut guid, mut uri, mut cb): (
+            *const c_char,
+            c_int,
+            *const c_char,
+            *const c_char,
+            *const Callbacks,
+        ) = (
+            name_ok.as_ptr(),
+            CO_SIMULATION,
+            env.guids[k].as_ptr(),
+            env.uris[k].as_ptr(),
+            &good_cb,
+        );
+        // None: either outcome is acceptable; Some(b): success must be b.
+        let mut must: Option<bool> = Some(true);
+        let mut has_logger = true;
+        match variant % 32 {
+            0..=17 => {}
+            18 => (name, must) = (null(), Some(false)),
+            19 => (name, must) = (c"".as_ptr(), None),
+            20 => (ty, must) = (MODEL_EXCHANGE, Some(false)),
+            21 => (ty, must) = (7, Some(false)),
+            22 => (guid, must) = (env.guids[1 - k].as_ptr(), Some(false)),
+            23 => (guid, must) = (null(), Some(false)),
+            24 => (uri, must) = (null(), None),
+            25 => (uri, must) = (env.missing_uri.as_ptr(), Some(false)),
+            26 => (uri, must) = (c"http://example.com/resources".as_ptr(), Some(false)),
+            27 => (cb, must, has_logger) = (null(), None, false),
+            28 => (cb, must, has_logger) = (&no_logger, None, false),
+            29 => {
+                (uri, guid, must) = (
+                    env.absurd_uri.as_ptr(),
+                    env.absurd_guid.as_ptr(),
+                    Some(false),
+                )
+            }
+            30 => (uri, must) = (env.garbage_uri.as_ptr(), Some(false)),
+            _ => (uri, must) = (c"".as_ptr(), None),
+        }
+        let visible = c_int::from(flags & 1 != 0);
+        let logging_on = c_int::from(flags & 2 != 0);
+        // SAFETY: every pointer is NULL or valid for the call; the callbacks struct is copied.
+        let c = unsafe { fmi2Instantiate(name, ty, guid, uri, cb, visible, logging_on) };
+        if let Some(want) = must {
+            if c.is_null() == want {
+                let what = if want { "failed" } else { "succeeded" };
+                let msg = format!(
+                    "fmi2Instantiate variant {} {what}; log:\n{}",
+                    variant % 32,
+                    sink.text()
+                );
+                if !c.is_null() {
+                    // SAFETY: just created.
+                    unsafe { fmi2FreeInstance(c) };
+                }
+                return Err(fail(msg));
+            }
+        }
+        if !c.is_null() && has_logger && sink.count > 0 && sink.worst > WARNING {
+            let msg = format!(
+                "fmi2Instantiate succeeded but logged an error:\n{}",
+                sink.text()
+            );
+            // SAFETY: just created.
+            unsafe { fmi2FreeInstance(c) };
+            return Err(fail(msg));
+        }
+        if c.is_null() && has_logger && sink.count == 0 {
+            return Err(fail(format!(
+                "fmi2Instantiate variant {} returned NULL without logging why",
+                variant % 32
+            )));
+        }
+        if !c.is_null() {
+            sink.clear();
+            self.slots[slot] = Some(Inst {
+                c,
+                st: St::Instantiated,
+                sink: has_logger.then_some(sink),
+                start: 0.0,
+                time: 0.0,
+                last_good: None,
+                states: [NO_STATE; STATE_SLOTS],
+            });
+        }
+        Ok(())
+    }
+
+    /// Frees the instance in `slot` (its FMU states first), or calls fmi2FreeInstance(NULL).
+    fn free(&mut self, slot: Slot) -> R {
+        for which in 0..STATE_SLOTS {
+            let live = self
+                .inst(slot)
+                .is_some_and(|i| !i.states[which].ptr.is_null());
+            if live {
+                self.free_state(slot, which, false)?;
+            }
+        }
+        let (c, _) = self.begin(F::FreeInstance, slot);
+        // SAFETY: c is NULL or a live instance, freed once; the sink is dropped after it.
+        unsafe { fmi2FreeInstance(c) };
+        if slot != NULL_SLOT {
+            self.slots[slot] = None;
+        }
+        Ok(())
+    }
+
+    fn debug(&mut self, slot: Slot, on: bool, cats: u8) -> R {
+        let (c, st) = self.begin(F::SetDebugLogging, slot);
+        let valid = [c"logStatusError".as_ptr(), c"logCalls".as_ptr()];
+        let bogus = [c"no such category %s%n%x".as_ptr()];
+        let with_null = [c"logAll".as_ptr(), null()];
+        let (n, p, expect): (usize, *const *const c_char, Expect) = match cats % 6 {
+            0 => (0, null(), Expect::Success),
+            1 => (2, valid.as_ptr(), Expect::Success),
+            2 => (1, bogus.as_ptr(), Expect::Any),
+            3 => (2, null(), Expect::Error),
+            4 => (2, with_null.as_ptr(), Expect::Any),
+            _ => (0, valid.as_ptr(), Expect::Success),
+        };
+        // SAFETY: `p` is NULL or points at `n` valid entries (NULL or C strings).
+        let s = unsafe { fmi2SetDebugLogging(c, c_int::from(on), n, p) };
+        self.end(F::SetDebugLogging, slot, st, s, expect)
+    }
+
+    fn setup(&mut self, slot: Slot, tol: u8, start: u8, stop_def: bool, stop: u8) -> R {
+        let (c, st) = self.begin(F::SetupExperiment, slot);
+        let times = [0.0, 0.0, 1.5, -3.0, f64::NAN, f64::INFINITY, 1e300, -0.0];
+        let t0 = times[start as usize % times.len()];
+        let t1 = match stop % 4 {
+            0 => t0 + 2.0,
+            1 => t0 - 1.0,
+            2 => f64::NAN,
+            _ => times[stop as usize / 4 % times.len()],
+        };
+        let (tol_def, tol_v) = match tol % 4 {
+            0 => (0, 0.0),
+            1 => (1, 1e-6),
+            2 => (1, f64::NAN),
+            _ => (1, -1.0),
+        };
+        let stop_ok = !stop_def || (t1.is_finite() && t1 >= t0);
+        let expect = if t0.is_finite() && stop_ok {
+            Expect::Success
+        } else {
+            Expect::Error
+        };
+        // SAFETY: c is NULL or live.
+        let s = unsafe { fmi2SetupExperiment(c, tol_def, tol_v, t0, c_int::from(stop_def), t1) };
+        self.end(F::SetupExperiment, slot, st, s, expect)?;
+        if s <= WARNING {
+            if let Some(i) = self.inst(slot) {
+                i.start = t0;
+                i.time = t0;
+            }
+        }
+        Ok(())
+    }
+
+    fn transition(&mut self, slot: Slot, f: F) -> R {
+        let (c, st) = self.begin(f, slot);
+        // SAFETY: c is NULL or live.
+        let s = unsafe {
+            match f {
+                F::EnterInitializationMode => fmi2EnterInitializationMode(c),
+                F::ExitInitializationMode => fmi2ExitInitializationMode(c),
+                F::Terminate => fmi2Terminate(c),
+                _ => fmi2Reset(c),
+            }
+        };
+        let expect = match f {
+            F::Terminate | F::Reset => Expect::Success,
+            _ => Expect::Any,
+        };
+        self.end(f, slot, st, s, expect)?;
+        if s <= WARNING {
+            if let Some(i) = self.inst(slot) {
+                match f {
+                    F::EnterInitializationMode => i.st = St::InitializationMode,
+                    F::ExitInitializationMode => {
+                        i.st = St::StepComplete;
+                        i.time = i.start;
+                    }
+                    F::Terminate => i.st = St::Terminated,
+                    _ => {
+                        i.st = St::Instantiated;
+                        i.start = 0.0;
+                        i.time = 0.0;
+                        i.last_good = None;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Value references of type `ty` (0 Real, 1 Integer, 2 Boolean, 3 String) in `slot`'s table.
+    fn vrs_of(&self, slot: Slot, ty: u8) -> Vec<u32> {
+        let want = match ty {
+            0 => Some(VarType::Real),
+            1 => Some(VarType::Integer),
+            2 => Some(VarType::Boolean),
+            _ => None,
+        };
+        self.table(slot)
+            .iter()
+            .filter(|v| Some(v.family.ty) == want)
+            .map(|v| v.vr)
+            .collect()
+    }
+
+    fn get(&mut self, slot: Slot, ty: u8, sel: u8, pick: u16) -> R {
+        let f = [F::GetReal, F::GetInteger, F::GetBoolean, F::GetString][ty as usize];
+        let (c, st) = self.begin(f, slot);
+        let table = self.table(slot);
+        let count = table.len() as u32;
+        let own = self.vrs_of(slot, ty);
+        let other = self.vrs_of(slot, if ty == 0 { 1 } else { 0 });
+        let one = |v: &[u32]| v.get(pick as usize % v.len().max(1)).copied();
+        // (value references, NULL vr array, NULL value array, expectation)
+        let (vrs, null_vr, null_val, expect): (Vec<u32>, bool, bool, Expect) = match sel % 10 {
+            0 => match one(&own) {
+                Some(v) => (vec![v], false, false, Expect::Any),
+                None => (vec![0], false, false, Expect::Error),
+            },
+            1 if !own.is_empty() => (own.clone(), false, false, Expect::Any),
+            1 | 2 => (
+                vec![count + u32::from(pick % 10)],
+                false,
+                false,
+                Expect::Error,
+            ),
+            3 => (vec![u32::MAX], false, false, Expect::Error),
+            4 => (vec![], false, false, Expect::Any),
+            5 => (vec![], true, true, Expect::Any),
+            6 => (vec![one(&own).unwrap_or(0)], true, false, Expect::Error),
+            7 => (vec![one(&own).unwrap_or(0)], false, true, Expect::Error),
+            8 => (vec![one(&other).unwrap_or(0)], false, false, Expect::Error),
+            _ => (
+                vec![one(&own).unwrap_or(0), count + 3],
+                false,
+                false,
+                Expect::Error,
+            ),
+        };
+        let nvr = if sel % 10 == 5 { 0 } else { vrs.len() };
+        let vr_p = if null_vr { null() } else { vrs.as_ptr() };
+        let mut reals = vec![f64::NAN; vrs.len()];
+        let mut ints: Vec<c_int> = vec![-7; vrs.len()];
+        let mut strs: Vec<*const c_char> = vec![null(); vrs.len()];
+        // SAFETY: each array is NULL or holds nvr entries.
+        let s = unsafe {
+            match ty {
+                0 => fmi2GetReal(
+                    c,
+                    vr_p,
+                    nvr,
+                    if null_val {
+                        null_mut()
+                    } else {
+                        reals.as_mut_ptr()
+                    },
+                ),
+                1 => fmi2GetInteger(
+                    c,
+                    vr_p,
+                    nvr,
+                    if null_val {
+                        null_mut()
+                    } else {
+                        ints.as_mut_ptr()
+                    },
+                ),
+                2 => fmi2GetBoolean(
+                    c,
+                    vr_p,
+                    nvr,
+                    if null_val {
+                        null_mut()
+                    } else {
+                        ints.as_mut_ptr()
+                    },
+                ),
+                _ => fmi2GetString(
+                    c,
+                    vr_p,
+                    nvr,
+                    if null_val {
+                        null_mut()
+                    } else {
+                        strs.as_mut_ptr()
+                    },
+                ),
+            }
+        };
+        self.end(f, slot, st, s, expect)?;
+        if s > WARNING || vrs.is_empty() || null_val || null_vr {
+            return Ok(());
+        }
+        for (k, &vr) in vrs.iter().enumerate() {
+            let v = table.by_vr(vr).expect("valid vr");
+            let name = v.name();
+            match ty {
+                0 if v.family.causality != Causality::Input && !reals[k].is_finite() => {
+                    return Err(fail(format!(
+                        "fmi2GetReal: {name} = {} in {st:?}",
+                        reals[k]
+                    )))
+                }
+                1 if ints[k] != self.n_of(slot) as c_int => {
+                    return Err(fail(format!("fmi2GetInteger: {name} = {}", ints[k])))
+                }
+                2 if !(ints[k] == 0 || ints[k] == 1) => {
+                    return Err(fail(format!("fmi2GetBoolean: {name} = {}", ints[k])))
+                }
+                3 if strs[k].is_null() => {
+                    return Err(fail(format!("fmi2GetString: {name} is NULL")))
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    fn set(&mut self, slot: Slot, ty: u8, target: u8, value: u8, pick: u16) -> R {
+        let f = [F::SetReal, F::SetInteger, F::SetBoolean, F::SetString][ty as usize];
+        let (c, st) = self.begin(f, slot);
+        let table = self.table(slot);
+        let count = table.len() as u32;
+        let pick_of = |pred: &dyn Fn(&sstruct::variables::Variable) -> bool| {
+            let v: Vec<u32> = table.iter().filter(|v| pred(v)).map(|v| v.vr).collect();
+            v[pick as usize % v.len()]
+        };
+        let fam_is =
+            |name: &'static str| move |v: &sstruct::variables::Variable| v.family.name == name;
+        let vr = match target % 10 {
+            0 => pick_of(&fam_is("T_r")),
+            1 => pick_of(&fam_is("M_r")),
+            2 => match ty {
+                2 => pick_of(&|v| v.family.ty == VarType::Boolean),
+                _ => pick_of(&|v| {
+                    v.family.causality == Causality::Parameter
+                        && v.family.variability != Variability::Constant
+                        && v.family.ty == VarType::Real
+                }),
+            },
+            3 => pick_of(&|v| v.family.causality == Causality::Output),
+            4 => pick_of(&|v| v.family.causality == Causality::CalculatedParameter),
+            5 => pick_of(&|v| v.family.causality == Causality::Independent),
+            6 => pick_of(&fam_is("N")),
+            _ => count + u32::from(pick % 7),
+        };
+        let reals = [
+            0.5,
+            1.0,
+            f64::NAN,
+            f64::INFINITY,
+            -1.0,
+            0.0,
+            1e300,
+            1e9,
+            1e-300,
+            -0.0,
+            2e-6,
+            -f64::INFINITY,
+        ];
+        let x = reals[value as usize % reals.len()];
+        let int_v: c_int = [0, 1, 2, -1, 6, c_int::MAX][value as usize % 6];
+        let (null_vr, null_val, nvr) = match target / 10 % 8 {
+            0 => (true, false, 1),
+            1 => (false, true, 1),
+            2 => (false, false, 0),
+            _ => (false, false, 1),
+        };
+        // the model's verdict for the one variable
+        let vt = table.by_vr(vr).ok().map(|v| v.family.ty);
+        let ty_ok = match ty {
+            0 => vt == Some(VarType::Real),
+            1 => vt == Some(VarType::Integer),
+            2 => vt == Some(VarType::Boolean),
+            _ => false,
+        };
+        let expect = if nvr == 0 {
+            Expect::Any
+        } else if null_vr || null_val || !ty_ok {
+            Expect::Error
+        } else {
+            match st.and_then(|s| set_rule(table, vr, s)) {
+                None => Expect::Error,
+                Some(SetRule::Input) if x.is_finite() => Expect::Success,
+                Some(SetRule::Input) => Expect::Any,
+                Some(SetRule::Boolean) if int_v == 0 || int_v == 1 => Expect::Success,
+                Some(SetRule::Boolean) => Expect::Error,
+                Some(SetRule::Real(rule)) => match rule.check(String::new(), x) {
+                    Ok(()) => Expect::Success,
+                    Err(_) => Expect::Error,
+                },
+            }
+        };
+        let vrs = [vr];
+        let vr_p = if null_vr { null() } else { vrs.as_ptr() };
+        let cstr = c"text";
+        let strs = [if value % 2 == 0 {
+            cstr.as_ptr()
+        } else {
+            null()
+        }];
+        // SAFETY: each array is NULL or holds one entry.
+        let s = unsafe {
+            match ty {
+                0 => fmi2SetReal(c, vr_p, nvr, if null_val { null() } else { &x }),
+                1 => fmi2SetInteger(c, vr_p, nvr, if null_val { null() } else { &int_v }),
+                2 => fmi2SetBoolean(c, vr_p, nvr, if null_val { null() } else { &int_v }),
+                _ => fmi2SetString(c, vr_p, nvr, if null_val { null() } else { strs.as_ptr() }),
+            }
+        };
+        self.end(f, slot, st, s, expect)?;
+        // an accepted input reads back as written
+        if s <= WARNING && ty == 0 && nvr == 1 && !null_vr && !null_val {
+            if let Some(SetRule::Input) = st.and_then(|s| set_rule(table, vr, s)) {
+                let mut back = 0.0;
+                let (c2, st2) = self.begin(F::GetReal, slot);
+                // SAFETY: one value reference, one value.
+                let g = unsafe { fmi2GetReal(c2, &vr, 1, &mut back) };
+                self.end(F::GetReal, slot, st2, g, Expect::Any)?;
+                if g <= WARNING && back.to_bits() != x.to_bits() && !(x.is_nan() && back.is_nan()) {
+                    return Err(fail(format!("input vr {vr} set to {x}, reads {back}")));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn get_state(&mut self, slot: Slot, into: usize, null_arg: bool) -> R {
+        let (c, st) = self.begin(F::GetFMUstate, slot);
+        let mut ptr = self.inst(slot).map_or(null_mut(), |i| i.states[into].ptr);
+        let before = ptr;
+        let arg: *mut FmuState = if null_arg { null_mut() } else { &mut ptr };
+        let expect = if null_arg {
+            Expect::Error
+        } else {
+            Expect::Success
+        };
+        // SAFETY: arg is NULL or points at NULL or a state of this instance not freed since.
+        let s = unsafe { fmi2GetFMUstate(c, arg) };
+        self.end(F::GetFMUstate, slot, st, s, expect)?;
+        if let Some(i) = self.inst(slot) {
+            if s <= WARNING && !null_arg {
+                if ptr.is_null() {
+                    return Err(fail("fmi2GetFMUstate succeeded with a NULL state".into()));
+                }
+                let (st_now, time) = (st.expect("live"), i.time);
+                i.states[into] = Saved {
+                    ptr,
+                    st: st_now,
+                    time,
+                };
+            } else if ptr != before {
+                return Err(fail(
+                    "a failed fmi2GetFMUstate changed the state pointer".into(),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn set_state(&mut self, slot: Slot, from: usize) -> R {
+        let (c, st) = self.begin(F::SetFMUstate, slot);
+        let saved = self.inst(slot).map_or(NO_STATE, |i| i.states[from]);
+        let expect = if saved.ptr.is_null() {
+            Expect::Error
+        } else {
+            Expect::Success
+        };
+        // SAFETY: the state is NULL or a live state of this instance.
+        let s = unsafe { fmi2SetFMUstate(c, saved.ptr) };
+        self.end(F::SetFMUstate, slot, st, s, expect)?;
+        if s <= WARNING {
+            if let Some(i) = self.inst(slot) {
+                i.st = saved.st;
+                i.time = saved.time;
+                i.last_good = None;
+            }
+        }
+        Ok(())
+    }
+
+    fn free_state(&mut self, slot: Slot, which: usize, null_arg: bool) -> R {
+        let (c, st) = self.begin(F::FreeFMUstate, slot);
+        let mut ptr = self.inst(slot).map_or(null_mut(), |i| i.states[which].ptr);
+        let arg: *mut FmuState = if null_arg { null_mut() } else { &mut ptr };
+        // freeing "nothing" (a NULL argument or a NULL state) is ignored by the standard
+        // SAFETY: arg is NULL or points at NULL or a live state of this instance.
+        let s = unsafe { fmi2FreeFMUstate(c, arg) };
+        self.end(F::FreeFMUstate, slot, st, s, Expect::Success)?;
+        if let Some(i) = self.inst(slot) {
+            if !null_arg && s <= WARNING {
+                // freed: never passed again (the FMU should also have set it to NULL)
+                if !ptr.is_null() {
+                    return Err(fail(
+                        "fmi2FreeFMUstate did not set *FMUstate to NULL".into(),
+                    ));
+                }
+                i.states[which] = NO_STATE;
+            }
+        }
+        Ok(())
+    }
+
+    fn ser_size(&mut self, slot: Slot, which: usize, null_arg: bool) -> R {
+        let (c, st) = self.begin(F::SerializedFMUstateSize, slot);
+        let ptr = self.inst(slot).map_or(null_mut(), |i| i.states[which].ptr);
+        let mut size = 0usize;
+        let expect = if ptr.is_null() || null_arg {
+            Expect::Error
+        } else {
+            Expect::Success
+        };
+        let arg: *mut usize = if null_arg { null_mut() } else { &mut size };
+        // SAFETY: ptr is NULL or live, arg NULL or valid.
+        let s = unsafe { fmi2SerializedFMUstateSize(c, ptr, arg) };
+        self.end(F::SerializedFMUstateSize, slot, st, s, expect)?;
+        if s <= WARNING && !(16..100_000_000).contains(&size) {
+            return Err(fail(format!("implausible serialized size {size}")));
+        }
+        Ok(())
+    }
+
+    fn serialize(&mut self, slot: Slot, which: usize, buf: u8) -> R {
+        let (c, st) = self.begin(F::SerializedFMUstateSize, slot);
+        let saved = self.inst(slot).map_or(NO_STATE, |i| i.states[which]);
+        let mut size = 0usize;
+        // SAFETY: the state is NULL or live.
+        let s = unsafe { fmi2SerializedFMUstateSize(c, saved.ptr, &mut size) };
+        let expect = if saved.ptr.is_null() {
+            Expect::Error
+        } else {
+            Expect::Success
+        };
+        self.end(F::SerializedFMUstateSize, slot, st, s, expect)?;
+        if s > WARNING {
+            size = 64;
+        }
+        let (c, st) = self.begin(F::SerializeFMUstate, slot);
+        let (len, null_buf, expect) = match buf % 5 {
+            0 | 1 => (size, false, expect),
+            2 => (size + 16, false, expect),
+            3 => (size.saturating_sub(1), false, Expect::Error),
+            _ => (size, true, Expect::Error),
+        };
+        let mut bytes = vec![0u8; len];
+        let p = if null_buf {
+            null_mut()
+        } else {
+            bytes.as_mut_ptr().cast::<c_char>()
+        };
+        // SAFETY: p is NULL or has len bytes; the state is NULL or live.
+        let s = unsafe { fmi2SerializeFMUstate(c, saved.ptr, p, len) };
+        self.end(F::SerializeFMUstate, slot, st, s, expect)?;
+        if s <= WARNING && !null_buf && len >= size {
+            bytes.truncate(size);
+            if self.blobs.len() < 8 {
+                self.blobs.push(Blob {
+                    bytes,
+                    n: self.n_of(slot),
+                    st: saved.st,
+                    time: saved.time,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn deserialize(&mut self, slot: Slot, blob: u8, mutation: u8, pos: u32, into: usize) -> R {
+        let (c, st) = self.begin(F::DeSerializeFMUstate, slot);
+        let n = self.n_of(slot);
+        let chosen = if self.blobs.is_empty() {
+            None
+        } else {
+            Some(&self.blobs[blob as usize % self.blobs.len()])
+        };
+        let (mut bytes, meta) = match chosen {
+            Some(b) => (b.bytes.clone(), Some((b.n, b.st, b.time))),
+            None => (Vec::new(), None),
+        };
+        let mut valid = meta.is_some_and(|(bn, _, _)| bn == n);
+        let mut null_bytes = false;
+        let p = pos as usize;
+        match mutation % 8 {
+            0..=2 => {}
+            3 if !bytes.is_empty() => {
+                let cut = p % bytes.len();
+                bytes.truncate(cut);
+                valid = false;
+            }
+            4 if !bytes.is_empty() => {
+                let bit = p % (bytes.len() * 8);
+                bytes[bit / 8] ^= 1 << (bit % 8);
+                valid = false;
+            }
+            5 => {
+                bytes.push((p & 0xff) as u8);
+                valid = false;
+            }
+            6 => {
+                null_bytes = true;
+                valid = false;
+            }
+            _ => {
+                // random bytes (a cheap xorshift stream from `pos`)
+                let mut x = u64::from(pos) | 1;
+                bytes = (0..(p % 300))
+                    .map(|_| {
+                        x ^= x << 13;
+                        x ^= x >> 7;
+                        x ^= x << 17;
+                        x as u8
+                    })
+                    .collect();
+                valid = false;
+            }
+        }
+        let mut ptr = self.inst(slot).map_or(null_mut(), |i| i.states[into].ptr);
+        let before = ptr;
+        let bp = if null_bytes {
+            null()
+        } else {
+            bytes.as_ptr().cast::<c_char>()
+        };
+        let expect = if valid {
+            Expect::Success
+        } else {
+            Expect::Error
+        };
+        // SAFETY: bp is NULL or has bytes.len() bytes; ptr is NULL or a live state.
+        let s = unsafe { fmi2DeSerializeFMUstate(c, bp, bytes.len(), &mut ptr) };
+        self.end(F::DeSerializeFMUstate, slot, st, s, expect)?;
+        if let Some(i) = self.inst(slot) {
+            if s <= WARNING {
+                let (_, bst, btime) = meta.expect("only a valid blob is accepted");
+                if ptr.is_null() {
+                    return Err(fail("fmi2DeSerializeFMUstate succeeded with NULL".into()));
+                }
+                i.states[into] = Saved {
+                    ptr,
+                    st: bst,
+                    time: btime,
+                };
+            } else if ptr != before {
+                return Err(fail(
+                    "a refused deserialization changed the state pointer".into(),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn dir_der(&mut self, slot: Slot, variant: u8) -> R {
+        let (c, st) = self.begin(F::GetDirectionalDerivative, slot);
+        let t = self.table(slot);
+        let unknown = [t.by_name("y_tip").unwrap().vr];
+        let known = [t.by_name("T_r").unwrap().vr];
+        let dv = [1.0];
+        let mut out = [f64::NAN];
+        let null_all = variant % 2 == 1;
+        // SAFETY: arrays NULL or of length 1.
+        let s = unsafe {
+            if null_all {
+                fmi2GetDirectionalDerivative(c, null(), 1, null(), 1, null(), null_mut())
+            } else {
+                fmi2GetDirectionalDerivative(
+                    c,
+                    unknown.as_ptr(),
+                    1,
+                    known.as_ptr(),
+                    1,
+                    dv.as_ptr(),
+                    out.as_mut_ptr(),
+                )
+            }
+        };
+        let expect = if null_all { Expect::Error } else { Expect::Any };
+        self.end(F::GetDirectionalDerivative, slot, st, s, expect)?;
+        if s <= WARNING && !null_all && !out[0].is_finite() {
+            return Err(fail(format!("directional derivative {}", out[0])));
+        }
+        Ok(())
+    }
+
+    fn in_der(&mut self, slot: Slot, variant: u8) -> R {
+        let (c, st) = self.begin(F::SetRealInputDerivatives, slot);
+        let vr = [self.table(slot).by_name("T_r").unwrap().vr];
+        let order: [c_int; 1] = [1 + c_int::from(variant % 3)];
+        let v = [[1.0, f64::NAN, 1e300][variant as usize % 3]];
+        // SAFETY: arrays of length 1 (or NULL when variant says so).
+        let s = unsafe {
+            if variant % 4 == 3 {
+                fmi2SetRealInputDerivatives(c, null(), 1, null(), null())
+            } else {
+                fmi2SetRealInputDerivatives(c, vr.as_ptr(), 1, order.as_ptr(), v.as_ptr())
+            }
+        };
+        self.end(F::SetRealInputDerivatives, slot, st, s, Expect::Any)
+    }
+
+    fn out_der(&mut self, slot: Slot, variant: u8) -> R {
+        let (c, st) = self.begin(F::GetRealOutputDerivatives, slot);
+        let vr = [self.table(slot).by_name("y_tip").unwrap().vr];
+        let order: [c_int; 1] = [1 + c_int::from(variant % 3)];
+        let mut v = [f64::NAN];
+        // SAFETY: arrays of length 1 (or NULL when variant says so).
+        let s = unsafe {
+            if variant % 4 == 3 {
+                fmi2GetRealOutputDerivatives(c, null(), 1, null(), null_mut())
+            } else {
+                fmi2GetRealOutputDerivatives(c, vr.as_ptr(), 1, order.as_ptr(), v.as_mut_ptr())
+            }
+        };
+        let expect = if variant % 4 == 3 {
+            Expect::Error
+        } else {
+            Expect::Any
+        };
+        self.end(F::GetRealOutputDerivatives, slot, st, s, expect)?;
+        if s <= WARNING && variant % 4 != 3 && !v[0].is_finite() {
+            return Err(fail(format!("output derivative {}", v[0])));
+        }
+        Ok(())
+    }
+
+    fn step(&mut self, slot: Slot, t_sel: u8, h_sel: u8, noset: bool) -> R {
+        let (c, st) = self.begin(F::DoStep, slot);
+        let now = self.inst(slot).map_or(0.0, |i| i.time);
+        let (t, t_exact) = match t_sel % 16 {
+            0..=10 => (now, true),
+            11 => (now + 1e-13 * now.abs().max(1.0), true),
+            12 => (f64::NAN, false),
+            13 => (1e300, false),
+            14 => (-f64::INFINITY, false),
+            _ => (now - 0.5, false),
+        };
+        // step sizes: mostly 1 ms (100 RK4 substeps at the default h_int = 1e-5 s)
+        let hs = [
+            1e-3,
+            1e-3,
+            1e-3,
+            1e-3,
+            1e-3,
+            1e-3,
+            2e-4,
+            5e-3,
+            0.0,
+            -1e-3,
+            f64::NAN,
+            f64::INFINITY,
+            -f64::INFINITY,
+            1e300,
+            1e-300,
+            1e7,
+            1e12,
+            f64::MIN_POSITIVE,
+            1e-3,
+            1e-3,
+        ];
+        let h = hs[h_sel as usize % hs.len()];
+        let bad_h = !(0.0..=1e6).contains(&h);
+        let expect = if bad_h || !t.is_finite() || t == 1e300 {
+            Expect::Refused
+        } else {
+            Expect::Any
+        };
+        // SAFETY: c is NULL or live.
+        let s = unsafe { fmi2DoStep(c, t, h, c_int::from(noset)) };
+        self.end(F::DoStep, slot, st, s, expect)?;
+        if st == Some(St::StepComplete) {
+            if let Some(i) = self.inst(slot) {
+                match s {
+                    OK | WARNING => i.time = t + h,
+                    DISCARD => {
+                        i.st = St::StepFailed;
+                        i.last_good = t_exact.then_some(t);
+                    }
+                    _ => {}
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn status(&mut self, slot: Slot, which: u8, kind: u8, null_arg: bool) -> R {
+        let f = [
+            F::GetStatus,
+            F::GetRealStatus,
+            F::GetIntegerStatus,
+            F::GetBooleanStatus,
+            F::GetStringStatus,
+        ][which as usize];
+        let (c, st) = self.begin(f, slot);
+        let kind = match kind % 6 {
+            k @ 0..=3 => c_int::from(k),
+            4 => -1,
+            _ => 99,
+        };
+        let (mut r, mut i, mut s_v) = (f64::NAN, -7 as c_int, null::<c_char>());
+        // SAFETY: value pointers NULL or valid.
+        let s = unsafe {
+            match f {
+                F::GetStatus => fmi2GetStatus(c, kind, if null_arg { null_mut() } else { &mut i }),
+                F::GetRealStatus => {
+                    fmi2GetRealStatus(c, kind, if null_arg { null_mut() } else { &mut r })
+                }
+                F::GetIntegerStatus => {
+                    fmi2GetIntegerStatus(c, kind, if null_arg { null_mut() } else { &mut i })
+                }
+                F::GetBooleanStatus => {
+                    fmi2GetBooleanStatus(c, kind, if null_arg { null_mut() } else { &mut i })
+                }
+                _ => fmi2GetStringStatus(c, kind, if null_arg { null_mut() } else { &mut s_v }),
+            }
+        };
+        let in_sf = st == Some(St::StepFailed);
+        let expect = if null_arg || !(0..=3).contains(&kind) {
+            Expect::Error
+        } else if in_sf
+            && ((f == F::GetRealStatus && kind == LAST_SUCCESSFUL_TIME)
+                || (f == F::GetBooleanStatus && kind == TERMINATED))
+        {
+            Expect::Success
+        } else {
+            Expect::Any
+        };
+        let last_good = self.inst(slot).and_then(|x| x.last_good);
+        self.end(f, slot, st, s, expect)?;
+        if s <= WARNING && !null_arg {
+            match f {
+                F::GetRealStatus if !r.is_finite() => {
+                    return Err(fail(format!("fmi2GetRealStatus({kind}) = {r}")))
+                }
+                F::GetRealStatus if in_sf && kind == LAST_SUCCESSFUL_TIME => {
+                    if let Some(t) = last_good {
+                        if (r - t).abs() > 1e-9 * t.abs().max(1.0) {
+                            return Err(fail(format!(
+                                "fmi2LastSuccessfulTime = {r}, the failed step started at {t}"
+                            )));
+                        }
+                    }
+                }
+                F::GetBooleanStatus if !(i == 0 || i == 1) => {
+                    return Err(fail(format!("fmi2GetBooleanStatus({kind}) = {i}")))
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// Frees every FMU state and instance, through the API (checked like any other call).
+    fn cleanup(&mut self) -> R {
+        for slot in 0..2 {
+            if self.slots[slot].is_some() {
+                self.free(slot)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The test
+
+static DONE: AtomicU64 = AtomicU64::new(0);
+static CURRENT: Mutex<Option<Vec<Op>>> = Mutex::new(None);
+
+fn watchdog(limit: Duration) {
+    std::thread::spawn(move || {
+        let start = Instant::now();
+        let mut last = (0, Instant::now());
+        loop {
+            std::thread::sleep(Duration::from_secs(5));
+            let done = DONE.load(Ordering::Relaxed);
+            if done != last.0 {
+                last = (done, Instant::now());
+            }
+            if done == u64::MAX {
+                return;
+            }
+            // one sequence of at most 48 short calls taking 60 s is a hang
+            if last.1.elapsed() > Duration::from_secs(60) || start.elapsed() > limit {
+                let seq = CURRENT
+                    .lock()
+                    .map(|g| format!("{:#?}", *g))
+                    .unwrap_or_default();
+                let _ = writeln!(
+                    std::io::stderr(),
+                    "robust_fuzz: a call hangs (or the run exceeds {limit:?}) after {done} \
+                     sequences; the running sequence:\n{seq}"
+                );
+                std::process::abort();
+            }
+        }
+    });
+}
+
+#[test]
+fn random_call_sequences_keep_every_invariant() {
+    let cases: u32 = std::env::var("ROBUST_FUZZ_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(100_000);
+    let env = Env::new();
+    let stats = RefCell::new(Stats::default());
+    watchdog(Duration::from_secs(900));
+    let mut runner = TestRunner::new(Config {
+        cases,
+        failure_persistence: None,
+        max_shrink_iters: 2000,
+        ..Config::default()
+    });
+    let start = Instant::now();
+    let result = runner.run(&proptest::collection::vec(op(), 1..48), |seq| {
+        if let Ok(mut g) = CURRENT.lock() {
+            *g = Some(seq.clone());
+        }
+        let mut world = World::new(&env, &stats);
+        let mut r = Ok(());
+        for (k, op) in seq.iter().enumerate() {
+            r = world
+                .run(op)
+                .map_err(|e| fail(format!("op {k} {op:?}: {e}")));
+            if r.is_err() {
+                break;
+            }
+        }
+        let cleaned = world.cleanup();
+        DONE.fetch_add(1, Ordering::Relaxed);
+        r.and(cleaned)
+    });
+    let elapsed = start.elapsed();
+    DONE.store(u64::MAX, Ordering::Relaxed);
+    let stats = stats.into_inner();
+    let mut err = std::io::stderr();
+    let _ = writeln!(
+        err,
+        "robust_fuzz: {cases} sequences, {} fmi2 calls in {:.1} s (statuses OK/Warning/Discard/\
+         Error: {:?})",
+        stats.calls,
+        elapsed.as_secs_f64(),
+        &stats.statuses[..4]
+    );
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+    // every function was called in every state (and, with an instance argument, on NULL)
+    let mut missing = Vec::new();
+    for f in ALL_F {
+        if f.stateless() {
+            if !stats.coverage.contains_key(&(f, None)) {
+                missing.push(format!("{f:?}"));
+            }
+            continue;
+        }
+        for st in STATES.map(Some).into_iter().chain([None]) {
+            if !stats.coverage.contains_key(&(f, st)) {
+                missing.push(format!("{f:?} in {st:?}"));
+            }
+        }
+    }
+    let _ = writeln!(
+        err,
+        "robust_fuzz: {} (function, state) pairs exercised, {} missing",
+        stats.coverage.len(),
+        missing.len()
+    );
+    assert!(
+        missing.is_empty() || cases < 100_000,
+        "never exercised: {missing:?}"
+    );
+}
