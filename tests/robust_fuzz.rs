@@ -196,7 +196,11 @@ fn allowed(f: F, s: St) -> bool {
         | F::GetRealStatus
         | F::GetIntegerStatus
         | F::GetBooleanStatus
-        | F::GetStringStatus => &[StepComplete, StepFailed, Terminated],
+        | F::GetStringStatus => {
+            // Reference-FMUs leave Error out; the FMI 2.0 errata (fmi-standard PR #1974) allow
+            // every fmi2Get* after an error, and this FMU answers them there
+            &[StepComplete, StepFailed, Terminated, Error]
+        }
         F::Terminate => &[StepComplete, StepFailed],
     };
     states.contains(&s)
