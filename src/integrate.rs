@@ -122,8 +122,11 @@ pub fn substeps(h: f64, h_max: f64) -> u64 {
 /// a link stands vertical, far outside the small-angle model (valid for `|theta| ≤ 0.2 rad`).
 pub const ANGLE_LIMIT: f64 = FRAC_PI_2;
 
-/// Longest communication interval (s) accepted in one call: a bound on the work of one step.
-pub const MAX_INTERVAL_SUBSTEPS: u64 = 1 << 40;
+/// Most RK4 substeps one call may take: a bound on the work of one communication step, so that
+/// an absurd step size (say 1e7 s) is refused at once instead of hanging the host for hours.
+/// 10⁸ substeps are 1000 s of beam time at the default `h_int` = 10 µs, about a minute of
+/// computation for the 6-link beam; a master wanting more takes several steps.
+pub const MAX_INTERVAL_SUBSTEPS: u64 = 100_000_000;
 
 /// Why a simulation could not be set up.
 #[derive(Clone, Debug, PartialEq)]
