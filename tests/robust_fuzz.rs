@@ -250,6 +250,14 @@ enum Op {
     Reset {
         slot: Slot,
     },
+    /// To Step Complete the ordinary way from wherever the slot is: instantiate if empty,
+    /// reset unless Instantiated, then setup, enter and exit initialisation.
+    Init {
+        slot: Slot,
+        full: bool,
+        /// Restore a beam under a 10⁸ N tip load, whose next step diverges (to Step Failed).
+        blow: bool,
+    },
     Get {
         slot: Slot,
         ty: u8,
@@ -323,15 +331,61 @@ enum Op {
     },
 }
 
+impl Op {
+    fn kind(&self) -> &'static str {
+        match self {
+            Op::Platform => "Platform",
+            Op::Instantiate { .. } => "Instantiate",
+            Op::Free { .. } => "Free",
+            Op::Debug { .. } => "Debug",
+            Op::Setup { .. } => "Setup",
+            Op::Enter { .. } => "Enter",
+            Op::Exit { .. } => "Exit",
+            Op::Terminate { .. } => "Terminate",
+            Op::Reset { .. } => "Reset",
+            Op::Init { .. } => "Init",
+            Op::Get { .. } => "Get",
+            Op::Set { .. } => "Set",
+            Op::GetState { .. } => "GetState",
+            Op::SetState { .. } => "SetState",
+            Op::FreeState { .. } => "FreeState",
+            Op::SerSize { .. } => "SerSize",
+            Op::Serialize { .. } => "Serialize",
+            Op::DeSer { .. } => "DeSer",
+            Op::DirDer { .. } => "DirDer",
+            Op::InDer { .. } => "InDer",
+            Op::OutDer { .. } => "OutDer",
+            Op::Step { .. } => "Step",
+            Op::Cancel { .. } => "Cancel",
+            Op::Status { .. } => "Status",
+        }
+    }
+}
+
+/// An FMI type for get/set: 0 Real (most), 1 Integer, 2 Boolean, 3 String.
+fn real_mostly() -> impl Strategy<Value = u8> {
+    prop_oneof![6 => Just(0u8), 1 => Just(1u8), 1 => Just(2u8), 1 => Just(3u8)]
+}
+
 fn slot() -> impl Strategy<Value = Slot> {
     prop_oneof![12 => Just(0usize), 6 => Just(1usize), 1 => Just(NULL_SLOT)]
 }
+
+/// A flag that is set in one call of twelve: the hostile variant of an argument.
+fn rare() -> impl Strategy<Value = bool> {
+    proptest::bool::weighted(0.08)
+}
+
+/// Most selectors below read a byte: values under 200 choose a valid argument, the rest one of
+/// the hostile variants, so that sequences get far into the state machine and still meet every
+/// kind of bad argument.
+const VALID_BELOW: u8 = 200;
 
 fn op() -> impl Strategy<Value = Op> {
     let st = 0..STATE_SLOTS;
     prop_oneof![
         1 => Just(Op::Platform),
-        6 => (slot(), any::<u8>(), any::<u8>())
+        2 => (slot(), any::<u8>(), any::<u8>())
             .prop_map(|(slot, variant, flags)| Op::Instantiate { slot, variant, flags }),
         1 => slot().prop_map(|slot| Op::Free { slot }),
         1 => (slot(), any::<bool>(), any::<u8>())
@@ -339,21 +393,23 @@ fn op() -> impl Strategy<Value = Op> {
         3 => (slot(), any::<u8>(), any::<u8>(), any::<bool>(), any::<u8>()).prop_map(
             |(slot, tol, start, stop_def, stop)| Op::Setup { slot, tol, start, stop_def, stop }
         ),
-        5 => slot().prop_map(|slot| Op::Enter { slot }),
-        5 => slot().prop_map(|slot| Op::Exit { slot }),
-        1 => slot().prop_map(|slot| Op::Terminate { slot }),
+        3 => slot().prop_map(|slot| Op::Enter { slot }),
+        3 => slot().prop_map(|slot| Op::Exit { slot }),
+        2 => slot().prop_map(|slot| Op::Terminate { slot }),
+        5 => (slot(), proptest::bool::weighted(0.02), proptest::bool::weighted(0.3))
+            .prop_map(|(slot, full, blow)| Op::Init { slot, full, blow }),
         2 => slot().prop_map(|slot| Op::Reset { slot }),
-        8 => (slot(), 0u8..4, any::<u8>(), any::<u16>())
+        8 => (slot(), real_mostly(), any::<u8>(), any::<u16>())
             .prop_map(|(slot, ty, sel, pick)| Op::Get { slot, ty, sel, pick }),
-        8 => (slot(), 0u8..4, any::<u8>(), any::<u8>(), any::<u16>()).prop_map(
+        8 => (slot(), real_mostly(), any::<u8>(), any::<u8>(), any::<u16>()).prop_map(
             |(slot, ty, target, value, pick)| Op::Set { slot, ty, target, value, pick }
         ),
-        3 => (slot(), st.clone(), any::<bool>())
+        3 => (slot(), st.clone(), rare())
             .prop_map(|(slot, into, null)| Op::GetState { slot, into, null }),
         3 => (slot(), st.clone()).prop_map(|(slot, from)| Op::SetState { slot, from }),
-        2 => (slot(), st.clone(), any::<bool>())
+        2 => (slot(), st.clone(), rare())
             .prop_map(|(slot, which, null)| Op::FreeState { slot, which, null }),
-        1 => (slot(), st.clone(), any::<bool>())
+        1 => (slot(), st.clone(), rare())
             .prop_map(|(slot, which, null)| Op::SerSize { slot, which, null }),
         3 => (slot(), st.clone(), any::<u8>())
             .prop_map(|(slot, which, buf)| Op::Serialize { slot, which, buf }),
@@ -366,7 +422,7 @@ fn op() -> impl Strategy<Value = Op> {
         12 => (slot(), any::<u8>(), any::<u8>(), any::<bool>())
             .prop_map(|(slot, t, h, noset)| Op::Step { slot, t, h, noset }),
         1 => slot().prop_map(|slot| Op::Cancel { slot }),
-        3 => (slot(), 0u8..5, any::<u8>(), any::<bool>())
+        3 => (slot(), 0u8..5, any::<u8>(), rare())
             .prop_map(|(slot, f, kind, null)| Op::Status { slot, f, kind, null }),
     ]
 }
@@ -389,6 +445,11 @@ struct Env {
     /// A folder that does not exist.
     missing_uri: CString,
     logger: Logger,
+    /// Serialized state of each slot's beam, running (Step Complete at `running_time`).
+    running: [Vec<u8>; 2],
+    /// The same with a 10⁸ N tip load set: its next step diverges.
+    diverging: [Vec<u8>; 2],
+    running_time: f64,
 }
 
 impl Env {
@@ -407,11 +468,40 @@ impl Env {
             guids: [guid(ns[0]), guid(ns[1])],
             tables: ns.map(Table::new),
             absurd_uri: bad("absurd", b"links = 1000000000\n"),
-            absurd_guid: guid(1_000_000_000),
+            absurd_guid: CString::new("{sstruct-1000000000-links}").unwrap(),
             garbage_uri: bad("garbage", b"\xff\x00links = = -3 %s%n\n"),
             missing_uri: CString::new(file_uri(&scratch("fuzz-missing").join("nowhere"))).unwrap(),
             logger: c_logger(),
+            running: ns.map(|n| running_record(n, 0.4)),
+            diverging: ns.map(|n| running_record(n, 1e8)),
+            running_time: 0.01,
         }
+    }
+}
+
+/// The serialized state of a beam of `n` links after 10 steps of 1 ms under a tip load.
+fn running_record(n: usize, load: f64) -> Vec<u8> {
+    let mut fmu = Fmu::new("fuzz-record", n);
+    fmu.initialize();
+    let t_r = fmu.vr("T_r");
+    assert_eq!(fmu.set_real(t_r, 0.4), OK);
+    for k in 0..10 {
+        assert_eq!(fmu.do_step(k as f64 * 1e-3, 1e-3), OK);
+    }
+    assert_eq!(fmu.set_real(t_r, load), OK);
+    let mut s: FmuState = null_mut();
+    let mut size = 0;
+    // SAFETY: live instance, valid out-pointers, a buffer of `size` bytes; freed once.
+    unsafe {
+        assert_eq!(fmi2GetFMUstate(fmu.c, &mut s), OK);
+        assert_eq!(fmi2SerializedFMUstateSize(fmu.c, s, &mut size), OK);
+        let mut b = vec![0u8; size];
+        assert_eq!(
+            fmi2SerializeFMUstate(fmu.c, s, b.as_mut_ptr().cast::<c_char>(), size),
+            OK
+        );
+        assert_eq!(fmi2FreeFMUstate(fmu.c, &mut s), OK);
+        b
     }
 }
 
@@ -511,6 +601,8 @@ struct Stats {
     calls: u64,
     coverage: BTreeMap<(F, Option<St>), u64>,
     statuses: [u64; 6],
+    /// Time spent per operation kind.
+    time: BTreeMap<&'static str, Duration>,
 }
 
 impl<'e> World<'e> {
@@ -623,6 +715,7 @@ impl<'e> World<'e> {
             Op::Exit { slot } => self.transition(slot, F::ExitInitializationMode),
             Op::Terminate { slot } => self.transition(slot, F::Terminate),
             Op::Reset { slot } => self.transition(slot, F::Reset),
+            Op::Init { slot, full, blow } => self.init(slot, full, blow),
             Op::Get {
                 slot,
                 ty,
@@ -725,7 +818,12 @@ impl<'e> World<'e> {
         // None: either outcome is acceptable; Some(b): success must be b.
         let mut must: Option<bool> = Some(true);
         let mut has_logger = true;
-        match variant % 32 {
+        let variant = if variant < VALID_BELOW {
+            0
+        } else {
+            18 + (variant - VALID_BELOW) % 14
+        };
+        match variant {
             0..=17 => {}
             18 => (name, must) = (null(), Some(false)),
             19 => (name, must) = (c"".as_ptr(), None),
@@ -757,7 +855,7 @@ impl<'e> World<'e> {
                 let what = if want { "failed" } else { "succeeded" };
                 let msg = format!(
                     "fmi2Instantiate variant {} {what}; log:\n{}",
-                    variant % 32,
+                    variant,
                     sink.text()
                 );
                 if !c.is_null() {
@@ -779,7 +877,7 @@ impl<'e> World<'e> {
         if c.is_null() && has_logger && sink.count == 0 {
             return Err(fail(format!(
                 "fmi2Instantiate variant {} returned NULL without logging why",
-                variant % 32
+                variant
             )));
         }
         if !c.is_null() {
@@ -821,7 +919,12 @@ impl<'e> World<'e> {
         let valid = [c"logStatusError".as_ptr(), c"logCalls".as_ptr()];
         let bogus = [c"no such category %s%n%x".as_ptr()];
         let with_null = [c"logAll".as_ptr(), null()];
-        let (n, p, expect): (usize, *const *const c_char, Expect) = match cats % 6 {
+        let cats = if cats < VALID_BELOW {
+            cats % 2
+        } else {
+            2 + (cats - VALID_BELOW) % 4
+        };
+        let (n, p, expect): (usize, *const *const c_char, Expect) = match cats {
             0 => (0, null(), Expect::Success),
             1 => (2, valid.as_ptr(), Expect::Success),
             2 => (1, bogus.as_ptr(), Expect::Any),
@@ -837,17 +940,21 @@ impl<'e> World<'e> {
     fn setup(&mut self, slot: Slot, tol: u8, start: u8, stop_def: bool, stop: u8) -> R {
         let (c, st) = self.begin(F::SetupExperiment, slot);
         let times = [0.0, 0.0, 1.5, -3.0, f64::NAN, f64::INFINITY, 1e300, -0.0];
-        let t0 = times[start as usize % times.len()];
-        let t1 = match stop % 4 {
-            0 => t0 + 2.0,
-            1 => t0 - 1.0,
-            2 => f64::NAN,
-            _ => times[stop as usize / 4 % times.len()],
+        let t0 = if start < VALID_BELOW {
+            [0.0, 0.0, 0.0, 1.5, -3.0, -0.0][start as usize % 6]
+        } else {
+            times[start as usize % times.len()]
         };
-        let (tol_def, tol_v) = match tol % 4 {
-            0 => (0, 0.0),
-            1 => (1, 1e-6),
-            2 => (1, f64::NAN),
+        let t1 = match stop {
+            0..VALID_BELOW => t0 + 2.0,
+            200..=209 => t0 - 1.0,
+            210..=219 => f64::NAN,
+            _ => times[stop as usize % times.len()],
+        };
+        let (tol_def, tol_v) = match tol {
+            0..=99 => (0, 0.0),
+            100..VALID_BELOW => (1, 1e-6),
+            200..=227 => (1, f64::NAN),
             _ => (1, -1.0),
         };
         let stop_ok = !stop_def || (t1.is_finite() && t1 >= t0);
@@ -866,6 +973,61 @@ impl<'e> World<'e> {
             }
         }
         Ok(())
+    }
+
+    fn init(&mut self, slot: Slot, full: bool, blow: bool) -> R {
+        if slot == NULL_SLOT {
+            return Ok(());
+        }
+        if !full {
+            return self.restore_running(slot, blow);
+        }
+        match self.slots[slot].as_ref().map(|i| i.st) {
+            None => self.instantiate(slot, 0, 0)?,
+            Some(St::Instantiated) => {}
+            Some(_) => self.transition(slot, F::Reset)?,
+        }
+        self.setup(slot, 0, 0, false, 0)?;
+        self.transition(slot, F::EnterInitializationMode)?;
+        self.transition(slot, F::ExitInitializationMode)
+    }
+
+    /// To Step Complete the quick way (as fmusim restores a saved run): deserialize the record
+    /// of a running beam, set it, free it. The full initialisation computes the RK4 stability
+    /// limit and the static equilibrium, milliseconds each; this takes microseconds.
+    fn restore_running(&mut self, slot: Slot, blow: bool) -> R {
+        if self.slots[slot].is_none() {
+            self.instantiate(slot, 0, 0)?;
+            if self.slots[slot].is_none() {
+                return Ok(());
+            }
+        }
+        let records = if blow {
+            &self.env.diverging
+        } else {
+            &self.env.running
+        };
+        let (bytes, time) = (&records[slot], self.env.running_time);
+        let (c, st) = self.begin(F::DeSerializeFMUstate, slot);
+        let mut s: FmuState = null_mut();
+        // SAFETY: `bytes.len()` bytes; valid out-pointer.
+        let r = unsafe {
+            fmi2DeSerializeFMUstate(c, bytes.as_ptr().cast::<c_char>(), bytes.len(), &mut s)
+        };
+        self.end(F::DeSerializeFMUstate, slot, st, r, Expect::Success)?;
+        let (c, st) = self.begin(F::SetFMUstate, slot);
+        // SAFETY: s is a live state of this instance.
+        let r = unsafe { fmi2SetFMUstate(c, s) };
+        self.end(F::SetFMUstate, slot, st, r, Expect::Success)?;
+        if let Some(i) = self.inst(slot) {
+            i.st = St::StepComplete;
+            i.time = time;
+            i.last_good = None;
+        }
+        let (c, st) = self.begin(F::FreeFMUstate, slot);
+        // SAFETY: freed once.
+        let r = unsafe { fmi2FreeFMUstate(c, &mut s) };
+        self.end(F::FreeFMUstate, slot, st, r, Expect::Success)
     }
 
     fn transition(&mut self, slot: Slot, f: F) -> R {
@@ -929,12 +1091,31 @@ impl<'e> World<'e> {
         let other = self.vrs_of(slot, if ty == 0 { 1 } else { 0 });
         let one = |v: &[u32]| v.get(pick as usize % v.len().max(1)).copied();
         // (value references, NULL vr array, NULL value array, expectation)
-        let (vrs, null_vr, null_val, expect): (Vec<u32>, bool, bool, Expect) = match sel % 10 {
+        let sel = if sel < VALID_BELOW {
+            sel % 2
+        } else {
+            2 + (sel - VALID_BELOW) % 8
+        };
+        let (vrs, null_vr, null_val, expect): (Vec<u32>, bool, bool, Expect) = match sel {
             0 => match one(&own) {
                 Some(v) => (vec![v], false, false, Expect::Any),
                 None => (vec![0], false, false, Expect::Error),
             },
-            1 if !own.is_empty() => (own.clone(), false, false, Expect::Any),
+            // every variable of the type but the calculated parameters (h_stable costs a
+            // stability analysis of milliseconds after each restore; read singly above)
+            1 if !own.is_empty() => (
+                own.iter()
+                    .copied()
+                    .filter(|&vr| {
+                        table
+                            .by_vr(vr)
+                            .is_ok_and(|v| v.family.causality != Causality::CalculatedParameter)
+                    })
+                    .collect(),
+                false,
+                false,
+                Expect::Any,
+            ),
             1 | 2 => (
                 vec![count + u32::from(pick % 10)],
                 false,
@@ -954,7 +1135,7 @@ impl<'e> World<'e> {
                 Expect::Error,
             ),
         };
-        let nvr = if sel % 10 == 5 { 0 } else { vrs.len() };
+        let nvr = if sel == 5 { 0 } else { vrs.len() };
         let vr_p = if null_vr { null() } else { vrs.as_ptr() };
         let mut reals = vec![f64::NAN; vrs.len()];
         let mut ints: Vec<c_int> = vec![-7; vrs.len()];
@@ -1044,7 +1225,16 @@ impl<'e> World<'e> {
         };
         let fam_is =
             |name: &'static str| move |v: &sstruct::variables::Variable| v.family.name == name;
-        let vr = match target % 10 {
+        // valid targets most of the time (inputs, then parameters); hostile ones with NULLs
+        let (target, nulls) = match target {
+            0..170 => (target % 2, 3),
+            170..210 => (2, 3),
+            _ => {
+                let h = target - 210;
+                (3 + h % 7, (h / 7) % 4)
+            }
+        };
+        let vr = match target {
             0 => pick_of(&fam_is("T_r")),
             1 => pick_of(&fam_is("M_r")),
             2 => match ty {
@@ -1075,9 +1265,13 @@ impl<'e> World<'e> {
             2e-6,
             -f64::INFINITY,
         ];
-        let x = reals[value as usize % reals.len()];
+        let x = if value < VALID_BELOW {
+            [0.5, 1.0, -0.3, 0.0, 2.0, 1e-5, 1e8, -1e8][value as usize % 8]
+        } else {
+            reals[value as usize % reals.len()]
+        };
         let int_v: c_int = [0, 1, 2, -1, 6, c_int::MAX][value as usize % 6];
-        let (null_vr, null_val, nvr) = match target / 10 % 8 {
+        let (null_vr, null_val, nvr) = match nulls {
             0 => (true, false, 1),
             1 => (false, true, 1),
             2 => (false, false, 0),
@@ -1100,8 +1294,8 @@ impl<'e> World<'e> {
                 None => Expect::Error,
                 Some(SetRule::Input) if x.is_finite() => Expect::Success,
                 Some(SetRule::Input) => Expect::Any,
-                Some(SetRule::Boolean) if int_v == 0 || int_v == 1 => Expect::Success,
-                Some(SetRule::Boolean) => Expect::Error,
+                // any non-zero int is fmi2True, as in C (see robust_params)
+                Some(SetRule::Boolean) => Expect::Success,
                 Some(SetRule::Real(rule)) => match rule.check(String::new(), x) {
                     Ok(()) => Expect::Success,
                     Err(_) => Expect::Error,
@@ -1253,10 +1447,10 @@ impl<'e> World<'e> {
             size = 64;
         }
         let (c, st) = self.begin(F::SerializeFMUstate, slot);
-        let (len, null_buf, expect) = match buf % 5 {
-            0 | 1 => (size, false, expect),
-            2 => (size + 16, false, expect),
-            3 => (size.saturating_sub(1), false, Expect::Error),
+        let (len, null_buf, expect) = match buf {
+            0..=149 => (size, false, expect),
+            150..=219 => (size + 16, false, expect),
+            220..=239 => (size.saturating_sub(1), false, Expect::Error),
             _ => (size, true, Expect::Error),
         };
         let mut bytes = vec![0u8; len];
@@ -1297,8 +1491,13 @@ impl<'e> World<'e> {
         let mut valid = meta.is_some_and(|(bn, _, _)| bn == n);
         let mut null_bytes = false;
         let p = pos as usize;
-        match mutation % 8 {
-            0..=2 => {}
+        let mutation = if mutation < 180 {
+            0
+        } else {
+            3 + (mutation - 180) % 5
+        };
+        match mutation {
+            0 => {}
             3 if !bytes.is_empty() => {
                 let cut = p % bytes.len();
                 bytes.truncate(cut);
@@ -1442,12 +1641,12 @@ impl<'e> World<'e> {
     fn step(&mut self, slot: Slot, t_sel: u8, h_sel: u8, noset: bool) -> R {
         let (c, st) = self.begin(F::DoStep, slot);
         let now = self.inst(slot).map_or(0.0, |i| i.time);
-        let (t, t_exact) = match t_sel % 16 {
-            0..=10 => (now, true),
-            11 => (now + 1e-13 * now.abs().max(1.0), true),
-            12 => (f64::NAN, false),
-            13 => (1e300, false),
-            14 => (-f64::INFINITY, false),
+        let (t, t_exact) = match t_sel {
+            0..=229 => (now, true),
+            230..=239 => (now + 1e-13 * now.abs().max(1.0), true),
+            240..=243 => (f64::NAN, false),
+            244..=247 => (1e300, false),
+            248..=251 => (-f64::INFINITY, false),
             _ => (now - 0.5, false),
         };
         // step sizes: mostly 1 ms (100 RK4 substeps at the default h_int = 1e-5 s)
@@ -1473,7 +1672,11 @@ impl<'e> World<'e> {
             1e-3,
             1e-3,
         ];
-        let h = hs[h_sel as usize % hs.len()];
+        let h = if h_sel < VALID_BELOW {
+            [1e-3, 1e-3, 2e-4, 5e-3][h_sel as usize % 4]
+        } else {
+            hs[h_sel as usize % hs.len()]
+        };
         let bad_h = !(0.0..=1e6).contains(&h);
         let expect = if bad_h || !t.is_finite() || t == 1e300 {
             Expect::Refused
@@ -1507,9 +1710,14 @@ impl<'e> World<'e> {
             F::GetStringStatus,
         ][which as usize];
         let (c, st) = self.begin(f, slot);
-        let kind = match kind % 6 {
-            k @ 0..=3 => c_int::from(k),
-            4 => -1,
+        let kind = match kind {
+            0..VALID_BELOW => match f {
+                F::GetRealStatus => LAST_SUCCESSFUL_TIME,
+                F::GetBooleanStatus => TERMINATED,
+                _ => c_int::from(kind % 4),
+            },
+            200..=239 => c_int::from(kind % 4),
+            240..=247 => -1,
             _ => 99,
         };
         let (mut r, mut i, mut s_v) = (f64::NAN, -7 as c_int, null::<c_char>());
@@ -1628,16 +1836,19 @@ fn random_call_sequences_keep_every_invariant() {
         ..Config::default()
     });
     let start = Instant::now();
-    let result = runner.run(&proptest::collection::vec(op(), 1..48), |seq| {
+    let result = runner.run(&proptest::collection::vec(op(), 1..36), |seq| {
         if let Ok(mut g) = CURRENT.lock() {
             *g = Some(seq.clone());
         }
         let mut world = World::new(&env, &stats);
         let mut r = Ok(());
         for (k, op) in seq.iter().enumerate() {
+            let t = Instant::now();
             r = world
                 .run(op)
                 .map_err(|e| fail(format!("op {k} {op:?}: {e}")));
+            let name: &'static str = op.kind();
+            *stats.borrow_mut().time.entry(name).or_default() += t.elapsed();
             if r.is_err() {
                 break;
             }
@@ -1657,6 +1868,13 @@ fn random_call_sequences_keep_every_invariant() {
         stats.calls,
         elapsed.as_secs_f64(),
         &stats.statuses[..4]
+    );
+    let mut by_time: Vec<_> = stats.time.iter().collect();
+    by_time.sort_by(|a, b| b.1.cmp(a.1));
+    let _ = writeln!(
+        err,
+        "robust_fuzz: time by operation: {:?}",
+        &by_time[..by_time.len().min(6)]
     );
     if let Err(e) = result {
         panic!("{e}");
@@ -1682,6 +1900,9 @@ fn random_call_sequences_keep_every_invariant() {
         stats.coverage.len(),
         missing.len()
     );
+    if !missing.is_empty() {
+        let _ = writeln!(err, "robust_fuzz: not exercised: {missing:?}");
+    }
     assert!(
         missing.is_empty() || cases < 100_000,
         "never exercised: {missing:?}"

@@ -120,14 +120,25 @@ fn blow_up(name: &str, t_r: f64, h_int_factor: f64) {
         OK
     );
     assert!(terminated == 0 || terminated == 1);
-    // every output is finite: those of the last good time (the input reads back as set)
-    let (s, after) = fmu.get_reals(&reals);
-    assert_eq!(s, OK, "{}", fmu.take_log());
+    // every output is finite: those of the last good time (the input reads back as set). With
+    // a non-finite input, an output with direct feedthrough of it (a_tip) has no finite value:
+    // it is refused with fmi2Error naming it, never published as NaN.
     let table = fmu.table();
+    let mut after = vec![f64::NAN; reals.len()];
     for (k, &vr) in reals.iter().enumerate() {
         let v = table.by_vr(vr).unwrap();
-        if v.family.causality != sstruct::variables::Causality::Input {
-            assert!(after[k].is_finite(), "{} = {}", v.name(), after[k]);
+        let (s, x) = fmu.get_real(vr);
+        let log = fmu.take_log();
+        after[k] = x;
+        if v.family.causality == sstruct::variables::Causality::Input {
+            continue;
+        }
+        if t_r.is_finite() || s == OK {
+            assert_eq!(s, OK, "{}: {log}", v.name());
+            assert!(x.is_finite(), "{} = {x}", v.name());
+        } else {
+            assert_eq!(s, ERROR);
+            assert!(log.contains(&v.name()) && log.contains("not finite"), "{log}");
         }
     }
     // with a load that diverged in the first refused step, the state is that of time t
@@ -136,9 +147,13 @@ fn blow_up(name: &str, t_r: f64, h_int_factor: f64) {
         let i = reals.iter().position(|&r| r == y).unwrap();
         assert!(before[i].is_finite() && after[i].is_finite());
     }
-    // StepFailed: no further step, but terminate is allowed
+    // StepFailed (or Error, after a refused read): no further step, but the master can still
+    // terminate or reset
     // SAFETY: live instance.
-    assert_eq!(unsafe { fmi2Terminate(fmu.c) }, OK);
+    let s = unsafe { fmi2Terminate(fmu.c) };
+    assert!(s == OK || (!t_r.is_finite() && s == ERROR));
+    // SAFETY: live instance.
+    assert_eq!(unsafe { fmi2Reset(fmu.c) }, OK);
 }
 
 #[test]

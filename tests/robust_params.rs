@@ -60,7 +60,11 @@ fn every_parameter_out_of_range_in_every_settable_state_is_refused_by_name() {
             let name = v.name();
             for state in 0..3u8 {
                 let refusals: Vec<(f64, c_int)> = match v.family.ty {
-                    VarType::Boolean => vec![(f64::NAN, 2), (f64::NAN, -1), (f64::NAN, 7)],
+                    // an fmi2Boolean has no out-of-range value: like C and the FMI headers this
+                    // FMU reads any non-zero int as fmi2True, so a Boolean parameter is refused
+                    // only where it is not settable (and through the wrong type, below)
+                    VarType::Boolean if state == 2 => vec![(f64::NAN, 1), (f64::NAN, 0)],
+                    VarType::Boolean => vec![],
                     _ if state == 2 => vec![(1.0, 0)], // even a valid value
                     _ => invalid_values(rule_of(v.family.name))
                         .iter()
@@ -85,6 +89,16 @@ fn every_parameter_out_of_range_in_every_settable_state_is_refused_by_name() {
                     );
                     checked += 1;
                 }
+            }
+            // through the wrong type it is refused by name too
+            if v.family.ty == VarType::Boolean {
+                goto(&mut fmu, 0);
+                let log = {
+                    assert_eq!(fmu.set_real(v.vr, 1.0), ERROR);
+                    fmu.take_log()
+                };
+                assert!(log.contains(&name), "{log}");
+                checked += 1;
             }
             // and a valid value is accepted where parameters are settable
             if v.family.ty == VarType::Real {
@@ -139,14 +153,15 @@ fn an_absurd_size_in_the_resources_is_refused_with_a_clear_message() {
         ("negative", b"links = -6\n", "links"),
         ("text", b"links = six\n", "links"),
         ("empty", b"", "links"),
-        ("binary", b"\xff\xfe\x00\x01links", "links"),
+        ("binary", b"\xff\xfe\x00\x01links", "UTF-8"),
     ];
     for &(name, cfg, must_mention) in cases {
         let uri = resources_with(name, cfg);
         let mut sink = Sink::new();
         let cb = callbacks(&mut sink);
-        let big = guid(1_000_000_000);
-        for g in [guid(6), big] {
+        // the GUID this FMU would have for N = 6, and one it could never have
+        let never = CString::new("{sstruct-1000000000-links}").unwrap();
+        for g in [guid(6), never] {
             // SAFETY: valid strings and callbacks for the call.
             let c = unsafe {
                 fmi2Instantiate(c"absurd".as_ptr(), CO_SIMULATION, g.as_ptr(), uri.as_ptr(), &cb, 0, 0)

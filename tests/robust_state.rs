@@ -210,7 +210,7 @@ fn wrong_magic_version_n_and_guid_are_each_refused_by_name() {
 
 #[test]
 fn null_and_empty_arguments_are_refused() {
-    let (mut fmu, bytes) = stepped("state-null", 6);
+    let (fmu, bytes) = stepped("state-null", 6);
     let mut s: FmuState = null_mut();
     // SAFETY: NULL with a length, and a valid pointer with length 0; valid out-pointer.
     unsafe {
