@@ -60,7 +60,11 @@ fn importer_cycles_under_valgrind_are_clean() {
     let report = std::fs::read_to_string(&log).unwrap_or_default();
     let summary: Vec<&str> = report
         .lines()
-        .filter(|l| l.contains("ERROR SUMMARY") || l.contains("definitely lost"))
+        .filter(|l| {
+            ["ERROR SUMMARY", "definitely lost", "in use at exit", "total heap usage"]
+                .iter()
+                .any(|k| l.contains(k))
+        })
         .collect();
     let _ = writeln!(
         std::io::stderr(),
