@@ -16,11 +16,7 @@ fn thousand_dlopen_dlclose_cycles_from_c() {
     let n = 6;
     let dir = unpacked_fmu("dlcycle", n);
     let exe = scratch("dlcycle").join("dlcycle");
-    compile_c(
-        &["tests/robust/dlcycle.c"],
-        &exe,
-        &["-ldl", "-lpthread"],
-    );
+    compile_c(&["tests/robust/dlcycle.c"], &exe, &["-ldl", "-lpthread"]);
     let table = sstruct::variables::Table::new(n);
     let vr = |name: &str| table.by_name(name).unwrap().vr.to_string();
     let so = dir.join("binaries/linux64/sstruct.so");
@@ -33,7 +29,11 @@ fn thousand_dlopen_dlclose_cycles_from_c() {
         .expect("run dlcycle");
     let stdout = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "dlcycle failed ({}):\n{stdout}{stderr}", out.status);
+    assert!(
+        out.status.success(),
+        "dlcycle failed ({}):\n{stdout}{stderr}",
+        out.status
+    );
     // recorded in the test output (stderr is not captured when written directly)
     use std::io::Write;
     let _ = writeln!(std::io::stderr(), "robust_dlcycle (C): {}", stdout.trim());
@@ -49,15 +49,15 @@ fn thousand_dlopen_dlclose_cycles_from_c() {
 /// unload problem instead of fixing it.
 #[test]
 fn the_library_is_not_marked_nodelete() {
-    let out = Command::new("readelf")
-        .args(["-d"])
-        .arg(cdylib())
-        .output();
+    let out = Command::new("readelf").args(["-d"]).arg(cdylib()).output();
     let Ok(out) = out else {
         eprintln!("readelf not available; the maps check of the cycle test covers this");
         return;
     };
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "readelf failed");
-    assert!(!text.contains("NODELETE"), "the library is linked -z nodelete:\n{text}");
+    assert!(
+        !text.contains("NODELETE"),
+        "the library is linked -z nodelete:\n{text}"
+    );
 }

@@ -958,7 +958,8 @@ impl<'e> World<'e> {
             _ => (1, -1.0),
         };
         let stop_ok = !stop_def || (t1.is_finite() && t1 >= t0);
-        let expect = if t0.is_finite() && stop_ok {
+        let tol_ok = tol_def == 0 || tol_v.is_finite();
+        let expect = if t0.is_finite() && stop_ok && tol_ok {
             Expect::Success
         } else {
             Expect::Error

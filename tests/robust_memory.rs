@@ -16,15 +16,13 @@ fn importer_cycles_under_valgrind_are_clean() {
     let n = 6;
     let dir = unpacked_fmu("memory", n);
     let exe = scratch("memory").join("importer_cycle");
-    compile_c(
-        &["tests/robust/importer_cycle.c"],
-        &exe,
-        &["-ldl"],
-    );
+    compile_c(&["tests/robust/importer_cycle.c"], &exe, &["-ldl"]);
     let table = sstruct::variables::Table::new(n);
     let vr = |name: &str| table.by_name(name).unwrap().vr.to_string();
     let args = [
-        dir.join("binaries/linux64/sstruct.so").display().to_string(),
+        dir.join("binaries/linux64/sstruct.so")
+            .display()
+            .to_string(),
         file_uri(&dir.join("resources")),
         sstruct::description::guid(n),
         "3".to_string(),
@@ -33,7 +31,10 @@ fn importer_cycles_under_valgrind_are_clean() {
         vr("M0[1]"),
     ];
     // the program itself must pass without valgrind too
-    let plain = Command::new(&exe).args(&args).output().expect("run importer_cycle");
+    let plain = Command::new(&exe)
+        .args(&args)
+        .output()
+        .expect("run importer_cycle");
     assert!(
         plain.status.success(),
         "importer_cycle failed:\n{}{}",
@@ -41,7 +42,10 @@ fn importer_cycles_under_valgrind_are_clean() {
         String::from_utf8_lossy(&plain.stderr)
     );
     if !valgrind_available() {
-        let _ = writeln!(std::io::stderr(), "robust_memory: valgrind missing, skipped");
+        let _ = writeln!(
+            std::io::stderr(),
+            "robust_memory: valgrind missing, skipped"
+        );
         return;
     }
     let log = scratch("memory").join("valgrind.log");
@@ -61,9 +65,14 @@ fn importer_cycles_under_valgrind_are_clean() {
     let summary: Vec<&str> = report
         .lines()
         .filter(|l| {
-            ["ERROR SUMMARY", "definitely lost", "in use at exit", "total heap usage"]
-                .iter()
-                .any(|k| l.contains(k))
+            [
+                "ERROR SUMMARY",
+                "definitely lost",
+                "in use at exit",
+                "total heap usage",
+            ]
+            .iter()
+            .any(|k| l.contains(k))
         })
         .collect();
     let _ = writeln!(

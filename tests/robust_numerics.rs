@@ -62,7 +62,12 @@ fn h_int_just_under_the_limit_runs_stable() {
     let h_int = fmu.vr("h_int");
     assert_eq!(fmu.set_real(h_int, 0.9 * limit), OK);
     // SAFETY: live instance.
-    assert_eq!(unsafe { fmi2ExitInitializationMode(fmu.c) }, OK, "{}", fmu.take_log());
+    assert_eq!(
+        unsafe { fmi2ExitInitializationMode(fmu.c) },
+        OK,
+        "{}",
+        fmu.take_log()
+    );
     let y_tip = fmu.vr("y_tip");
     let (_, y0) = fmu.get_real(y_tip);
     for k in 0..200 {
@@ -81,7 +86,12 @@ fn blow_up(name: &str, t_r: f64, h_int_factor: f64) {
     let h_int = fmu.vr("h_int");
     assert_eq!(fmu.set_real(h_int, h_int_factor * limit), OK);
     // SAFETY: live instance.
-    assert_eq!(unsafe { fmi2ExitInitializationMode(fmu.c) }, OK, "{}", fmu.take_log());
+    assert_eq!(
+        unsafe { fmi2ExitInitializationMode(fmu.c) },
+        OK,
+        "{}",
+        fmu.take_log()
+    );
     // a few good steps, then the absurd load
     let mut t = 0.0;
     for _ in 0..5 {
@@ -103,7 +113,10 @@ fn blow_up(name: &str, t_r: f64, h_int_factor: f64) {
         }
     }
     let log = fmu.take_log();
-    assert_eq!(status, DISCARD, "T_r = {t_r}: expected a discarded step; log: {log}");
+    assert_eq!(
+        status, DISCARD,
+        "T_r = {t_r}: expected a discarded step; log: {log}"
+    );
     assert!(log.contains("fmi2LastSuccessfulTime"), "{log}");
     // the last good time is the start of the refused step
     let mut last = f64::NAN;
@@ -112,7 +125,10 @@ fn blow_up(name: &str, t_r: f64, h_int_factor: f64) {
         unsafe { fmi2GetRealStatus(fmu.c, LAST_SUCCESSFUL_TIME, &mut last) },
         OK
     );
-    assert!((last - t).abs() <= 1e-12, "fmi2LastSuccessfulTime = {last}, expected {t}");
+    assert!(
+        (last - t).abs() <= 1e-12,
+        "fmi2LastSuccessfulTime = {last}, expected {t}"
+    );
     let mut terminated: c_int = -1;
     // SAFETY: as above.
     assert_eq!(
@@ -138,7 +154,10 @@ fn blow_up(name: &str, t_r: f64, h_int_factor: f64) {
             assert!(x.is_finite(), "{} = {x}", v.name());
         } else {
             assert_eq!(s, ERROR);
-            assert!(log.contains(&v.name()) && log.contains("not finite"), "{log}");
+            assert!(
+                log.contains(&v.name()) && log.contains("not finite"),
+                "{log}"
+            );
         }
     }
     // with a load that diverged in the first refused step, the state is that of time t
@@ -186,7 +205,12 @@ fn after_a_discard_the_master_can_roll_back_and_continue() {
     assert_eq!(fmu.set_real(t_r, 1e9), OK);
     assert_eq!(fmu.do_step(0.01, 1e-3), DISCARD);
     // SAFETY: saved is a live state of this instance.
-    assert_eq!(unsafe { fmi2SetFMUstate(fmu.c, saved) }, OK, "{}", fmu.take_log());
+    assert_eq!(
+        unsafe { fmi2SetFMUstate(fmu.c, saved) },
+        OK,
+        "{}",
+        fmu.take_log()
+    );
     assert_eq!(fmu.set_real(t_r, 0.5), OK);
     for k in 10..20 {
         assert_eq!(fmu.do_step(k as f64 * 1e-3, 1e-3), OK, "{}", fmu.take_log());

@@ -82,7 +82,10 @@ fn every_parameter_out_of_range_in_every_settable_state_is_refused_by_name() {
                         }
                     };
                     let log = fmu.take_log();
-                    assert_eq!(s, ERROR, "{name} = {x}/{b} in state {state} accepted: {log}");
+                    assert_eq!(
+                        s, ERROR,
+                        "{name} = {x}/{b} in state {state} accepted: {log}"
+                    );
                     assert!(
                         log.contains(&name),
                         "the message for {name} = {x} in state {state} does not name it: {log}"
@@ -112,7 +115,12 @@ fn every_parameter_out_of_range_in_every_settable_state_is_refused_by_name() {
                     fmu.get_real(v.vr)
                 };
                 assert_eq!(s, OK);
-                assert_eq!(fmu.set_real(v.vr, x), OK, "{name} = {x}: {}", fmu.take_log());
+                assert_eq!(
+                    fmu.set_real(v.vr, x),
+                    OK,
+                    "{name} = {x}: {}",
+                    fmu.take_log()
+                );
             }
         }
         eprintln!("N = {n}: {checked} refused parameter settings");
@@ -146,7 +154,11 @@ fn resources_with(name: &str, cfg: &[u8]) -> CString {
 fn an_absurd_size_in_the_resources_is_refused_with_a_clear_message() {
     let cases: &[(&str, &[u8], &str)] = &[
         ("1e9", b"links = 1000000000\n", "1000000000"),
-        ("max", b"links = 18446744073709551615\n", "18446744073709551615"),
+        (
+            "max",
+            b"links = 18446744073709551615\n",
+            "18446744073709551615",
+        ),
         ("overflow", b"links = 99999999999999999999999999\n", "links"),
         ("one", b"links = 1\n", "links"),
         ("zero", b"links = 0\n", "links"),
@@ -164,7 +176,15 @@ fn an_absurd_size_in_the_resources_is_refused_with_a_clear_message() {
         for g in [guid(6), never] {
             // SAFETY: valid strings and callbacks for the call.
             let c = unsafe {
-                fmi2Instantiate(c"absurd".as_ptr(), CO_SIMULATION, g.as_ptr(), uri.as_ptr(), &cb, 0, 0)
+                fmi2Instantiate(
+                    c"absurd".as_ptr(),
+                    CO_SIMULATION,
+                    g.as_ptr(),
+                    uri.as_ptr(),
+                    &cb,
+                    0,
+                    0,
+                )
             };
             let log = sink.text();
             sink.clear();
@@ -187,16 +207,36 @@ fn an_absurd_size_in_the_resources_is_refused_with_a_clear_message() {
     let cb = callbacks(&mut sink);
     // SAFETY: as above.
     let c = unsafe {
-        fmi2Instantiate(c"nocfg".as_ptr(), CO_SIMULATION, guid(6).as_ptr(), uri.as_ptr(), &cb, 0, 0)
+        fmi2Instantiate(
+            c"nocfg".as_ptr(),
+            CO_SIMULATION,
+            guid(6).as_ptr(),
+            uri.as_ptr(),
+            &cb,
+            0,
+            0,
+        )
     };
     assert!(c.is_null());
-    assert!(sink.text().contains(sstruct::description::RESOURCE_FILE), "{}", sink.text());
+    assert!(
+        sink.text().contains(sstruct::description::RESOURCE_FILE),
+        "{}",
+        sink.text()
+    );
 }
 
 #[test]
 fn an_absurd_size_asked_of_the_packager_is_refused_before_allocating() {
     let out_dir = scratch("pack-absurd");
-    for links in ["1000000000", "10001", "1", "0", "-3", "many", "99999999999999999999999"] {
+    for links in [
+        "1000000000",
+        "10001",
+        "1",
+        "0",
+        "-3",
+        "many",
+        "99999999999999999999999",
+    ] {
         let out = out_dir.join(format!("x{links}.fmu"));
         let t0 = std::time::Instant::now();
         let o = Command::new(env!("CARGO_BIN_EXE_sstruct-fmu"))
@@ -213,7 +253,10 @@ fn an_absurd_size_asked_of_the_packager_is_refused_before_allocating() {
             o.status
         );
         assert!(!err.contains("memory allocation"), "{err}");
-        assert!(err.contains("links") || err.contains("N"), "--links {links}: {err}");
+        assert!(
+            err.contains("links") || err.contains("N"),
+            "--links {links}: {err}"
+        );
         assert!(!out.exists(), "--links {links} wrote {}", out.display());
         assert!(t0.elapsed().as_secs_f64() < 10.0);
     }

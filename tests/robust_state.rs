@@ -121,7 +121,12 @@ fn a_valid_record_restores_exactly_even_in_a_fresh_instance() {
 fn every_truncation_is_refused() {
     let (mut fmu, bytes) = stepped("state-trunc", 6);
     for len in 0..bytes.len() {
-        refused(&mut fmu, &bytes[..len], &format!("prefix of {len} bytes"), "");
+        refused(
+            &mut fmu,
+            &bytes[..len],
+            &format!("prefix of {len} bytes"),
+            "",
+        );
     }
     // one byte too many as well
     let mut longer = bytes.clone();
@@ -144,7 +149,10 @@ fn every_single_bit_flip_is_refused() {
         b[bit / 8] ^= 1 << (bit % 8);
         refused(&mut fmu, &b, &format!("bit {bit} of {bits} flipped"), "");
     }
-    eprintln!("{bits} single-bit flips of a {}-byte record refused", bytes.len());
+    eprintln!(
+        "{bits} single-bit flips of a {}-byte record refused",
+        bytes.len()
+    );
 }
 
 #[test]
@@ -214,17 +222,28 @@ fn null_and_empty_arguments_are_refused() {
     let mut s: FmuState = null_mut();
     // SAFETY: NULL with a length, and a valid pointer with length 0; valid out-pointer.
     unsafe {
-        assert_eq!(fmi2DeSerializeFMUstate(fmu.c, std::ptr::null(), 64, &mut s), ERROR);
+        assert_eq!(
+            fmi2DeSerializeFMUstate(fmu.c, std::ptr::null(), 64, &mut s),
+            ERROR
+        );
         assert_eq!(
             fmi2DeSerializeFMUstate(fmu.c, bytes.as_ptr().cast::<c_char>(), 0, &mut s),
             ERROR
         );
         assert_eq!(
-            fmi2DeSerializeFMUstate(fmu.c, bytes.as_ptr().cast::<c_char>(), bytes.len(), null_mut()),
+            fmi2DeSerializeFMUstate(
+                fmu.c,
+                bytes.as_ptr().cast::<c_char>(),
+                bytes.len(),
+                null_mut()
+            ),
             ERROR
         );
         let mut size = 0;
-        assert_eq!(fmi2SerializedFMUstateSize(fmu.c, null_mut(), &mut size), ERROR);
+        assert_eq!(
+            fmi2SerializedFMUstateSize(fmu.c, null_mut(), &mut size),
+            ERROR
+        );
     }
     assert!(s.is_null());
 }

@@ -66,7 +66,10 @@ fn eight_threads_step_exactly_as_alone() {
     // the runs differ from each other, so equality below is not trivial
     for a in 0..THREADS {
         for b in a + 1..THREADS {
-            assert_ne!(alone[a].0, alone[b].0, "threads {a} and {b} have the same trajectory");
+            assert_ne!(
+                alone[a].0, alone[b].0,
+                "threads {a} and {b} have the same trajectory"
+            );
         }
     }
     let t1 = Instant::now();
