@@ -182,10 +182,26 @@ pub fn cdylib() -> PathBuf {
     p
 }
 
-/// A private scratch directory for this test binary (under cargo's `CARGO_TARGET_TMPDIR`).
+/// A private scratch directory for this test process (under cargo's `CARGO_TARGET_TMPDIR`);
+/// those of earlier runs (processes no longer alive) are removed.
 pub fn scratch(name: &str) -> PathBuf {
     let base = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
-    let d = base.join(format!("robust-{name}-{}", std::process::id()));
+    let prefix = format!("robust-{name}-");
+    if let Ok(entries) = std::fs::read_dir(&base) {
+        for e in entries.flatten() {
+            let file = e.file_name();
+            let Some(pid) = file.to_str().and_then(|f| f.strip_prefix(&prefix)) else {
+                continue;
+            };
+            let stale = pid.parse::<u32>().is_ok_and(|p| {
+                p != std::process::id() && !Path::new(&format!("/proc/{p}")).exists()
+            });
+            if stale {
+                let _ = std::fs::remove_dir_all(e.path());
+            }
+        }
+    }
+    let d = base.join(format!("{prefix}{}", std::process::id()));
     std::fs::create_dir_all(&d).expect("scratch dir");
     d
 }
@@ -230,8 +246,8 @@ pub fn file_uri(path: &Path) -> String {
 }
 
 /// An unpacked FMU for `n` links in a fresh directory: `resources/sstruct.cfg` (the file the
-/// binary reads at instantiation), `binaries/linux64/sstruct.so` (a copy of the cdylib) and
-/// `modelDescription.xml`. Returns the directory.
+/// binary reads at instantiation) and `binaries/linux64/sstruct.so` (a hard link to, or a copy
+/// of, the cdylib). Returns the directory.
 pub fn unpacked_fmu(name: &str, n: usize) -> PathBuf {
     let d = scratch(&format!("fmu-{name}-{n}"));
     std::fs::create_dir_all(d.join("resources")).unwrap();
@@ -242,7 +258,10 @@ pub fn unpacked_fmu(name: &str, n: usize) -> PathBuf {
         format!("links = {n}\n"),
     )
     .unwrap();
-    std::fs::copy(cdylib(), d.join("binaries/linux64/sstruct.so")).unwrap();
+    let so = d.join("binaries/linux64/sstruct.so");
+    if !so.exists() && std::fs::hard_link(cdylib(), &so).is_err() {
+        std::fs::copy(cdylib(), &so).unwrap();
+    }
     d
 }
 
