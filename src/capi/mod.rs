@@ -5,7 +5,8 @@
 //!   references; there is no second list of variables here, only [`crate::variables`].
 //! - Every `int` function returns [`SstructStatus::SSTRUCT_OK`] (0) or a negative
 //!   [`SstructStatus`]; `sstruct_last_error` gives the message.
-//! - No panic crosses the boundary and no NULL is dereferenced: see [`handle`].
+//! - No panic crosses the boundary and no NULL is dereferenced: every body runs inside the
+//!   boundary of `src/capi/handle.rs` (NULL guard, `catch_unwind`, poisoning after a panic).
 //! - The header is generated from these doc comments by `build.rs` (cbindgen); it is committed
 //!   as `include/sstruct.h` and `tests/c_header.rs` fails when it is out of date.
 //!
@@ -40,9 +41,9 @@ pub const SSTRUCT_MAX_LINKS: usize = 1_000_000;
 const _: () = assert!(SSTRUCT_MAX_LINKS == MAX_LINKS);
 
 /// Creates a model of `n_links` links (`n_links - 1` preloaded joints) with the defaults of
-/// MODEL.md (Table 1 for 6 links), not yet initialised. Returns NULL if `n_links < 2` or
-/// `n_links > SSTRUCT_MAX_LINKS` (refused before anything is allocated). Free it with
-/// `sstruct_free`.
+/// `docs/model.md` (Table 1 of the paper for 6 links), not yet initialised. Returns NULL if
+/// `n_links < 2` or `n_links > SSTRUCT_MAX_LINKS` (refused before anything is allocated). Free
+/// it with `sstruct_free`.
 #[no_mangle]
 pub extern "C" fn sstruct_new(n_links: usize) -> *mut SstructModel {
     shield(ptr::null_mut(), || match Instance::new(n_links) {
@@ -192,9 +193,12 @@ pub unsafe extern "C" fn sstruct_time(m: *const SstructModel) -> f64 {
     unsafe { read("sstruct_time", m, f64::NAN, |model| Ok(model.inst.time())) }
 }
 
-/// Message of the last call on this handle that failed, naming the function and the cause;
-/// `""` if the last call succeeded. The pointer stays valid until the next call on the handle
-/// (copy it to keep it). For a NULL handle, a fixed message about NULL handles. Never NULL.
+/// Message of the last call on this handle that failed, naming the function and the cause,
+/// e.g. `"sstruct_set: variable y_tip is an output"`; `""` if no call has failed since
+/// `sstruct_new` or `sstruct_reset`. Successful calls leave it unchanged (check return codes to
+/// know whether a call failed). The string is owned by the handle and stays valid until the
+/// next failing call on it, `sstruct_reset` or `sstruct_free`. For a NULL handle, a fixed
+/// message about NULL handles. Never NULL.
 ///
 /// # Safety
 /// `m` is NULL or a live handle.
@@ -372,7 +376,7 @@ pub unsafe extern "C" fn sstruct_set_array(
     }
 }
 
-/// Number of links `N` of the model; 0 for a NULL handle.
+/// Number of links `N` of the model; 0 for a NULL (or poisoned) handle.
 ///
 /// # Safety
 /// `m` is NULL or a live handle.
@@ -386,7 +390,7 @@ pub unsafe extern "C" fn sstruct_n_links(m: *const SstructModel) -> usize {
 }
 
 /// Number of variables; their value references are `0 .. n - 1`, in the order of the FMU's
-/// `ModelVariables`. 0 for a NULL handle.
+/// `ModelVariables`. 0 for a NULL (or poisoned) handle.
 ///
 /// # Safety
 /// `m` is NULL or a live handle.
@@ -400,8 +404,8 @@ pub unsafe extern "C" fn sstruct_n_variables(m: *const SstructModel) -> usize {
 }
 
 /// FMU name of the variable with value reference `vr`, e.g. `"M0[2]"`; NULL (with a message)
-/// if `vr >= sstruct_n_variables(m)` or `m` is NULL. The string is owned by the handle and
-/// stays valid until the next `sstruct_variable_name` call on it or `sstruct_free`.
+/// if `vr >= sstruct_n_variables(m)` or `m` is NULL or poisoned. The string is owned by the
+/// handle and stays valid until the next `sstruct_variable_name` call on it or `sstruct_free`.
 ///
 /// # Safety
 /// `m` is NULL or a live handle.
@@ -548,7 +552,7 @@ pub unsafe extern "C" fn sstruct_clone(m: *const SstructModel) -> *mut SstructMo
 }
 
 /// Back to the state of `sstruct_new` with the same `N`: defaults, zero inputs, time 0, not
-/// initialised. Also makes a handle usable again after `SSTRUCT_ERR_PANIC`.
+/// initialised, no error message. Also makes a handle usable again after `SSTRUCT_ERR_PANIC`.
 ///
 /// # Safety
 /// `m` is NULL or a live handle.
@@ -563,6 +567,7 @@ pub unsafe extern "C" fn sstruct_reset(m: *mut SstructModel) -> c_int {
         status_mut("sstruct_reset", m, |model| {
             model.inst = Instance::new(model.inst.table().links())
                 .map_err(|e| Fail::new(SSTRUCT_ERR_INVALID_MODEL, e.to_string()))?;
+            model.clear_error();
             Ok(())
         })
     }
