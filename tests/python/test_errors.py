@@ -58,14 +58,12 @@ def test_non_finite_input_discards_the_step_and_never_publishes_it(fmu, bad):
         beam.initialize({"impactor": True})
         beam.step_to(0.1)
         before = beam.get_all(["y_tip", "v_tip", "F_d"])
-        set_status = status_of(lambda: beam.set(T_r=bad))
-        if set_status == STATUS["OK"]:
-            # accepted and held: the step that would use it is discarded (issue 3, item 5)
-            assert status_of(lambda: beam.slave.doStep(0.1, 1e-3)) == STATUS["Discard"]
-            assert beam.last_successful_time() == pytest.approx(0.1, abs=1e-15)
-        else:
-            assert set_status >= STATUS["Discard"]
-        assert logged(beam, "T_r", at_least=STATUS["Warning"]), [str(m) for m in beam.log]
+        # an input is accepted as set (it reads back as set); the step that would use it is
+        # discarded: fmi2Discard, fmi2LastSuccessfulTime = the step's start (issue 3, item 5)
+        assert status_of(lambda: beam.set(T_r=bad)) == STATUS["OK"]
+        assert status_of(lambda: beam.slave.doStep(0.1, 1e-3)) == STATUS["Discard"]
+        assert beam.last_successful_time() == 0.1
+        assert logged(beam, "T_r", "not finite", at_least=STATUS["Discard"]), [str(m) for m in beam.log]
         after = beam.get_all(["y_tip", "v_tip", "F_d"])
         assert np.all(np.isfinite(after)) and np.array_equal(before, after)
     healthy_step(fmu)

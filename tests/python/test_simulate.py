@@ -13,7 +13,7 @@ from sstruct_fmpy import finite
 
 def test_default_experiment_runs_and_rests_at_the_static_equilibrium(fmu_path, fmu):
     md = read_model_description(str(fmu_path))
-    assert md.defaultExperiment.startTime in (None, "0", "0.0") or float(md.defaultExperiment.startTime) == 0.0
+    assert float(md.defaultExperiment.startTime or 0.0) == 0.0
     assert float(md.defaultExperiment.stopTime) == 1.0
     assert float(md.defaultExperiment.stepSize) == 1e-3
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
