@@ -4,7 +4,8 @@
 #   2. valgrind                    installed if absent (memory checks of the FFI boundary)
 #   3. cargo fmt --check
 #   4. cargo clippy --all-targets -- -D warnings
-#   5. cargo test --release --no-fail-fast   unit, integration, doc tests (release: the physics tests
+#   5. cargo build --release; cargo test --release --no-fail-fast
+#                                  unit, integration, doc tests, C programs (release: the physics tests
 #                                  simulate seconds of a stiff beam, and the FMU needs the
 #                                  release build anyway, so one set of compiled dependencies)
 #   6. cargo run --release --bin sstruct-fmu   packages fmu/sstruct.fmu
@@ -61,6 +62,11 @@ check "cargo fmt" cargo fmt --check
 
 stage "cargo clippy --all-targets -- -D warnings"
 check "cargo clippy" cargo clippy --all-targets -- -D warnings
+
+stage "cargo build --release"
+# first: the C programs of cargo test link target/release/libsstruct.so, which only a build
+# (not cargo test) puts there, and the FMU packaging below reuses this build
+check "cargo build" cargo build --release
 
 stage "cargo test --release"
 cargo test --release --no-fail-fast 2>&1 | tee "$LOG/cargo-test.log"
