@@ -76,23 +76,23 @@ pub const COMPONENT_MAGIC: u64 = 0x5353_5452_5543_5446; // "SSTRUCTF"
 #[repr(C)]
 pub struct Component {
     /// [`COMPONENT_MAGIC`] while alive.
-    pub magic: u64,
+    pub(crate) magic: u64,
     /// The beam behind the variable table.
-    pub inst: Instance,
+    pub(crate) inst: Instance,
     /// FMI state-machine state.
-    pub state: FmiState,
+    pub(crate) state: FmiState,
     /// The importer's logger (copied), instance name and debug-logging settings.
-    pub log: Logger,
+    pub(crate) log: Logger,
     /// `loggingOn` as given to `fmi2Instantiate`, restored by `fmi2Reset`.
     logging_on_at_instantiate: bool,
     /// Structure size `N`, read from the resources.
-    pub n: usize,
+    pub(crate) n: usize,
     /// The GUID of this FMU, `description::guid(n)`.
-    pub guid: String,
+    pub(crate) guid: String,
     /// Start, stop, tolerance.
-    pub experiment: Experiment,
+    pub(crate) experiment: Experiment,
     /// Time (s) of the last successful step (or the start), reported after a Discard.
-    pub last_successful_time: f64,
+    pub(crate) last_successful_time: f64,
 }
 
 impl Component {
@@ -252,6 +252,7 @@ impl Component {
                     v.name()
                 ));
             }
+            self.log.call(|| format!("  {} = {x} (vr {vr})", v.name()));
             out(k, x);
         }
         Ok(Outcome::Ok)
@@ -298,6 +299,7 @@ impl Component {
             let v = self.variable(vr, ty)?;
             self.check_settable(&v)?;
             let x = value(k);
+            self.log.call(|| format!("  {} := {x} (vr {vr})", v.name()));
             self.inst.set_var(&v, x).map_err(|e| e.to_string())?;
         }
         Ok(Outcome::Ok)
