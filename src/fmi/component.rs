@@ -170,10 +170,6 @@ impl Component {
         if !start.is_finite() {
             return Err(format!("startTime = {start} is not finite"));
         }
-        // unused by fixed-step RK4, but saved in the FMU state, which must restore
-        if let Some(tol) = tolerance.filter(|t| !t.is_finite()) {
-            return Err(format!("tolerance = {tol} is not finite"));
-        }
         if let Some(stop) = stop {
             if !stop.is_finite() || stop < start {
                 return Err(format!(
