@@ -90,7 +90,8 @@ typedef enum {
     SSTRUCT_ERR_ALREADY_INITIALIZED = -6,
     /**
      * The parameters as set do not make a valid model (e.g. `h_int` above the RK4 stability
-     * limit), or its static equilibrium cannot be found.
+     * limit), or its static equilibrium cannot be found, or a value read is not finite with
+     * the inputs as set (e.g. an energy under `T_r = 1e300`): it is refused, never published.
      */
     SSTRUCT_ERR_INVALID_MODEL = -7,
     /**

@@ -17,6 +17,7 @@ mod handle;
 mod status;
 
 pub use handle::SstructModel;
+use status::published;
 pub use status::{Fail, SstructStatus};
 
 use crate::instance::Instance;
@@ -103,7 +104,7 @@ pub unsafe extern "C" fn sstruct_get(
                 .inst
                 .get_by_name(name)
                 .map_err(|e| Fail::access(e, true))?;
-            out.write(v);
+            out.write(published(name, v)?);
             Ok(())
         })
     }
@@ -263,7 +264,8 @@ pub unsafe extern "C" fn sstruct_get_vr(m: *const SstructModel, vr: u32, value: 
         status("sstruct_get_vr", m, |model| {
             let out = non_null(value, "value")?;
             let v = model.inst.get(vr).map_err(|e| Fail::access(e, true))?;
-            out.write(v);
+            let name = model.inst.table().by_vr(vr).map(|v| v.name());
+            out.write(published(name.as_deref().unwrap_or("?"), v)?);
             Ok(())
         })
     }
@@ -333,7 +335,8 @@ pub unsafe extern "C" fn sstruct_get_array(
             let vars = members(&model.inst, family)?;
             let mut values = Vec::with_capacity(vars.len());
             for v in &vars {
-                values.push(model.inst.get_var(v).map_err(|e| Fail::access(e, true))?);
+                let x = model.inst.get_var(v).map_err(|e| Fail::access(e, true))?;
+                values.push(published(&v.name(), x)?);
             }
             write_doubles(out, len, &values, base)
         })

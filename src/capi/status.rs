@@ -29,7 +29,8 @@ pub enum SstructStatus {
     /// `sstruct_initialize` was already called successfully on this handle.
     SSTRUCT_ERR_ALREADY_INITIALIZED = -6,
     /// The parameters as set do not make a valid model (e.g. `h_int` above the RK4 stability
-    /// limit), or its static equilibrium cannot be found.
+    /// limit), or its static equilibrium cannot be found, or a value read is not finite with
+    /// the inputs as set (e.g. an energy under `T_r = 1e300`): it is refused, never published.
     SSTRUCT_ERR_INVALID_MODEL = -7,
     /// The integration diverged (non-finite state or an angle beyond pi/2); the state and time
     /// were restored to the start of the failed step, and the model can still be read.
@@ -82,6 +83,22 @@ impl Fail {
             | AccessError::WrongType { .. } => SSTRUCT_ERR_INVALID_VALUE,
         };
         Fail::new(status, e.to_string())
+    }
+}
+
+/// The value `v` of variable `name` as published to the caller: a non-finite one (absurd
+/// inputs make e.g. the energies `inf - inf`) is refused with `SSTRUCT_ERR_INVALID_MODEL`, as the
+/// FMI layer refuses it, never written out.
+pub fn published(name: &str, v: f64) -> Result<f64, Fail> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(Fail::new(
+            SstructStatus::SSTRUCT_ERR_INVALID_MODEL,
+            format!(
+                "{name} = {v} is not finite with the parameters and inputs as set; not published"
+            ),
+        ))
     }
 }
 
