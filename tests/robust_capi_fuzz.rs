@@ -356,10 +356,7 @@ impl World {
         let var = h.and_then(|h| name.as_deref().and_then(|s| h.table.by_name(s).ok()));
         let want = if m.is_null() || name.is_none() {
             E_NULL
-        } else if var.is_none() {
-            E_UNKNOWN
-        } else {
-            let v = var.as_ref().unwrap();
+        } else if let Some(v) = &var {
             let fam = v.family;
             let init = h.is_some_and(|h| h.init);
             match fam.causality {
@@ -378,16 +375,19 @@ impl World {
                 }
                 _ => E_NOT_SETTABLE,
             }
+        } else {
+            E_UNKNOWN
         };
         // not settable and an invalid value at once: the contract names no precedence
         let either = want == E_NOT_SETTABLE && !x.is_finite();
-        let rc = if by_vr && var.is_some() {
+        let rc = match (&var, by_vr) {
             // SAFETY: NULL or live.
-            unsafe { sstruct_set_vr(m, var.as_ref().unwrap().vr, x) }
-        } else {
-            let c = name.as_ref().map(|s| CString::new(s.as_str()).unwrap());
-            // SAFETY: NULL or live; the name is NULL or a C string.
-            unsafe { sstruct_set(m, c.as_ref().map_or(null(), |c| c.as_ptr()), x) }
+            (Some(v), true) => unsafe { sstruct_set_vr(m, v.vr, x) },
+            _ => {
+                let c = name.as_ref().map(|s| CString::new(s.as_str()).unwrap());
+                // SAFETY: NULL or live; the name is NULL or a C string.
+                unsafe { sstruct_set(m, c.as_ref().map_or(null(), |c| c.as_ptr()), x) }
+            }
         };
         if either && rc == E_INVALID {
             return self.code("sstruct_set", slot, rc, Some(E_INVALID));
