@@ -10,7 +10,7 @@
 //!   step; `sstruct_set_array` is all or nothing; a clone reads like its original.
 //!
 //! Handles are freed once and never used afterwards ("freed" means replaced by NULL or a new
-//! handle). `ROBUST_CAPI_CASES` sequences (default 5 000); the count is printed on stderr.
+//! handle). `ROBUST_CAPI_CASES` sequences (default 5 000; 300 in a debug build); the count is printed on stderr.
 
 #[path = "robust/fmi2.rs"]
 #[allow(unused_imports)]
@@ -764,7 +764,7 @@ fn random_c_api_sequences_keep_the_contract() {
     let cases: u32 = std::env::var("ROBUST_CAPI_CASES")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(5_000);
+        .unwrap_or(if cfg!(debug_assertions) { 300 } else { 5_000 });
     let mut runner = TestRunner::new(Config {
         cases,
         failure_persistence: None,

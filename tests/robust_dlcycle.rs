@@ -11,6 +11,9 @@ mod fmi2;
 use fmi2::*;
 use std::process::Command;
 
+/// 1,000 with the release library the test command builds; 100 with a debug one (iteration).
+const CYCLES: usize = if cfg!(debug_assertions) { 100 } else { 1000 };
+
 #[test]
 fn thousand_dlopen_dlclose_cycles_from_c() {
     let n = 6;
@@ -24,7 +27,7 @@ fn thousand_dlopen_dlclose_cycles_from_c() {
         .arg(&so)
         .arg(file_uri(&dir.join("resources")))
         .arg(sstruct::description::guid(n))
-        .args(["1000", "20", &vr("T_r"), &vr("y_tip")])
+        .args([&CYCLES.to_string(), "20", &vr("T_r"), &vr("y_tip")])
         .output()
         .expect("run dlcycle");
     let stdout = String::from_utf8_lossy(&out.stdout);

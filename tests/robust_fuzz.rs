@@ -27,7 +27,8 @@
 //! "nvr mismatch" means `nvr = 0` with NULL or dangling arrays, and NULL arrays with `nvr > 0`;
 //! an `nvr` larger than the caller's arrays is an out-of-bounds read no FMU can detect.
 //!
-//! The number of sequences is `ROBUST_FUZZ_CASES` (default 100 000); the count, the number of
+//! The number of sequences is `ROBUST_FUZZ_CASES` (default 100 000 in release, the build the
+//! test command uses; 3 000 in a debug build); the count, the number of
 //! calls, the time taken and the state coverage are printed on stderr (not captured). A
 //! watchdog aborts with the running sequence if one call hangs.
 
@@ -1826,7 +1827,13 @@ fn random_call_sequences_keep_every_invariant() {
     let cases: u32 = std::env::var("ROBUST_FUZZ_CASES")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(100_000);
+        // 100 000 in the release build the test command runs; a debug build (iteration) is some
+        // 30 times slower, so it runs a smoke-sized sample unless asked for more
+        .unwrap_or(if cfg!(debug_assertions) {
+            3_000
+        } else {
+            100_000
+        });
     let env = Env::new();
     let stats = RefCell::new(Stats::default());
     watchdog(Duration::from_secs(900));
@@ -1905,7 +1912,7 @@ fn random_call_sequences_keep_every_invariant() {
         let _ = writeln!(err, "robust_fuzz: not exercised: {missing:?}");
     }
     assert!(
-        missing.is_empty() || cases < 100_000,
+        missing.is_empty() || cases < 50_000,
         "never exercised: {missing:?}"
     );
 }

@@ -13,7 +13,13 @@ use std::sync::{Arc, Barrier};
 use std::time::Instant;
 
 const THREADS: usize = 8;
-const STEPS: usize = 10_000;
+/// 10,000 in the release build the test command runs; a tenth in a debug build (iteration),
+/// which is some 30 times slower.
+const STEPS: usize = if cfg!(debug_assertions) {
+    1_000
+} else {
+    10_000
+};
 /// Communication step (s): 10,000 steps are 10 s of beam time, 100 RK4 substeps each.
 const H: f64 = 1e-3;
 
