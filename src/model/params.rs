@@ -84,6 +84,11 @@ impl Params {
     /// `n` is not checked here; [`Params::validate`] does.
     pub fn defaults(n: usize) -> Params {
         let mut p = Params::defaults_unchecked_step(n);
+        // the stability analysis costs milliseconds, and every fmi2Instantiate, fmi2Reset and
+        // fmi2DeSerializeFMUstate builds the defaults: skip it where 1e-5 s is known stable
+        if n <= PAPER_STEP_STABLE_UP_TO {
+            return p;
+        }
         if let Ok(chain) = super::chain::Chain::new(&p) {
             let limit = chain.rk4_stability_limit();
             if p.h_int > limit {
@@ -250,6 +255,11 @@ impl Params {
         }
     }
 }
+
+/// Largest `N` up to which the paper's `h_int = 1e-5 s` is within the RK4 stability limit of
+/// the defaults (checked for every such `N` by a unit test), so [`Params::defaults`] skips the
+/// stability analysis there.
+pub const PAPER_STEP_STABLE_UP_TO: usize = 64;
 
 /// The largest step of the series 1, 2, 5 × 10^k (s) not above `limit` (s).
 pub fn step_below(limit: f64) -> f64 {
@@ -449,6 +459,17 @@ mod tests {
         assert_eq!(step_below(1.56e-6), 1e-6);
         assert_eq!(step_below(2.5e-6), 2e-6);
         assert_eq!(step_below(7e-6), 5e-6);
+    }
+
+    #[test]
+    fn the_papers_step_is_stable_for_every_size_where_the_analysis_is_skipped() {
+        for n in 2..=PAPER_STEP_STABLE_UP_TO {
+            let p = Params::defaults(n);
+            let limit = super::super::chain::Chain::new(&p)
+                .unwrap()
+                .rk4_stability_limit();
+            assert!(p.h_int == 1e-5 && 1e-5 <= limit, "N = {n}: limit {limit}");
+        }
     }
 
     #[test]
