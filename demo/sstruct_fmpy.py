@@ -15,7 +15,6 @@ Sign conventions are the FMU's (see its modelDescription): y up, angles counter-
 
 from __future__ import annotations
 
-import ctypes
 import math
 import shutil
 from dataclasses import dataclass, field
@@ -32,7 +31,6 @@ from fmpy.fmi2 import (
     fmi2CallbackLoggerTYPE,
     fmi2LastSuccessfulTime,
 )
-from fmpy.logging import addLoggerProxy
 
 #: FMI 2.0 status codes (fmi2Status) by name, and names by code.
 STATUS = {"OK": 0, "Warning": 1, "Discard": 2, "Error": 3, "Fatal": 4, "Pending": 5}
@@ -89,8 +87,12 @@ class Fmu:
 class Beam:
     """One instance of the sstruct FMU, through ``FMU2Slave``, variables by name.
 
-    Every message from the FMU's logger lands in :attr:`log` (FMPy's native proxy formats the
-    printf-style message first, as it does for ``simulate_fmu``).
+    Every message from the FMU's logger lands in :attr:`log`. The FMU sends each message fully
+    formatted, as the printf format itself with every ``%`` doubled and no variadic arguments
+    (``src/fmi/log.rs``), so formatting it reduces to un-doubling, done here. FMPy's native
+    ``addLoggerProxy`` is deliberately not used: it keeps one global logger pointer for the whole
+    process, so with several live instances every message would reach the newest ``Beam`` and,
+    once that one is collected, a freed callback.
     """
 
     def __init__(
@@ -108,7 +110,6 @@ class Beam:
         self._callbacks.logger = self._logger
         self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        addLoggerProxy(ctypes.byref(self._callbacks))
         self.slave = FMU2Slave(
             guid=md.guid if guid is None else guid,
             unzipDirectory=str(fmu.unzipdir),
@@ -128,7 +129,7 @@ class Beam:
             LogMessage(
                 status,
                 (category or b"").decode("utf-8", "replace"),
-                (message or b"").decode("utf-8", "replace"),
+                (message or b"").decode("utf-8", "replace").replace("%%", "%"),
             )
         )
 

@@ -3,6 +3,7 @@ process survives (every test ends by simulating a healthy instance in the same p
 
 from __future__ import annotations
 
+import gc
 import math
 
 import numpy as np
@@ -88,4 +89,23 @@ def test_wrong_guid_returns_null_with_a_logged_reason(fmu):
     with pytest.raises(InstantiateError) as err:
         Beam(fmu, guid="{00000000-0000-0000-0000-000000000000}")
     assert any("guid" in m.message.lower() and m.status >= STATUS["Error"] for m in err.value.log), err.value.log
+    healthy_step(fmu)
+
+
+def test_each_instance_logs_to_its_own_logger_and_outlives_the_others(fmu):
+    # A per-instance logger (no process-global proxy): two live instances keep their messages
+    # apart, and freeing and collecting one leaves the other's logging intact.
+    a = Beam(fmu, name="a")
+    b = Beam(fmu, name="b")
+    assert status_of(lambda: a.set(m=-1.0)) == STATUS["Error"]
+    assert logged(a, "m") and not logged(b, "m"), ([str(m) for m in a.log], [str(m) for m in b.log])
+    b.free()
+    del b
+    gc.collect()
+    n = len(a.log)
+    assert status_of(lambda: a.slave.doStep(0.0, 1e-3)) == STATUS["Error"]
+    assert len(a.log) > n and logged(a, "fmi2DoStep")
+    # a '%' in a message arrives as one '%', not the doubled form sent to printf-style loggers
+    assert all("%%" not in m.message for m in a.log)
+    a.free()
     healthy_step(fmu)
