@@ -11,7 +11,9 @@ use crate::model::chain::{Chain, Loads};
 use crate::model::outputs::Outputs;
 use crate::model::params::{rule_of, ParamError, Params};
 use crate::model::statics::{self, YieldLoad};
-use crate::variables::{Causality, LookupError, Table, Var, VarType, Variable};
+use crate::variables::{
+    param_mut, param_value, Causality, LookupError, Place, Table, Var, VarType, Variable,
+};
 use std::cell::RefCell;
 use std::fmt;
 
@@ -222,32 +224,11 @@ impl Instance {
     /// Reads variable `v`.
     pub fn get_var(&self, v: &Variable) -> Result<f64, AccessError> {
         let i = v.element();
-        let p = &self.params;
-        let b = |x: bool| f64::from(u8::from(x));
+        if let Some(x) = param_value(&self.params, v.family.var, i) {
+            return Ok(x);
+        }
         Ok(match v.family.var {
             Var::Time => self.time(),
-            Var::N => p.n as f64,
-            Var::L => p.l,
-            Var::M => p.m,
-            Var::J => p.j,
-            Var::C0 => p.c0,
-            Var::G => p.g,
-            Var::KGndL => p.k_gnd_l,
-            Var::KGndR => p.k_gnd_r,
-            Var::K => p.k[i],
-            Var::M0 => p.m0[i],
-            Var::F => p.f[i],
-            Var::HInt => p.h_int,
-            Var::InitStatic => b(p.init_static),
-            Var::Impactor => b(p.impactor),
-            Var::MD => p.m_d,
-            Var::KD => p.k_d,
-            Var::CD => p.c_d,
-            Var::DropHeight => p.drop_height,
-            Var::LD => p.l_d,
-            Var::YLStart => p.q_start[0],
-            Var::Theta1Start => p.q_start[1],
-            Var::AlphaStart => p.q_start[2 + i],
             Var::HStable => self.h_stable()?,
             Var::TYieldDown => self.yield_load(i)?.down,
             Var::TYieldUp => self.yield_load(i)?.up,
@@ -367,31 +348,10 @@ impl Instance {
                 .check(v.name(), value)
                 .map_err(AccessError::Invalid)?;
         }
-        let i = v.element();
-        let p = &mut self.params;
-        match fam.var {
-            Var::L => p.l = value,
-            Var::M => p.m = value,
-            Var::J => p.j = value,
-            Var::C0 => p.c0 = value,
-            Var::G => p.g = value,
-            Var::KGndL => p.k_gnd_l = value,
-            Var::KGndR => p.k_gnd_r = value,
-            Var::K => p.k[i] = value,
-            Var::M0 => p.m0[i] = value,
-            Var::F => p.f[i] = value,
-            Var::HInt => p.h_int = value,
-            Var::InitStatic => p.init_static = value == 1.0,
-            Var::Impactor => p.impactor = value == 1.0,
-            Var::MD => p.m_d = value,
-            Var::KD => p.k_d = value,
-            Var::CD => p.c_d = value,
-            Var::DropHeight => p.drop_height = value,
-            Var::LD => p.l_d = value,
-            Var::YLStart => p.q_start[0] = value,
-            Var::Theta1Start => p.q_start[1] = value,
-            Var::AlphaStart => p.q_start[2 + i] = value,
-            _ => return Err(not_settable("is not a settable parameter")),
+        match param_mut(&mut self.params, fam.var, v.element()) {
+            Some(Place::Real(x)) => *x = value,
+            Some(Place::Flag(b)) => *b = value == 1.0,
+            None => return Err(not_settable("is not a settable parameter")),
         }
         self.invalidate_all();
         Ok(())

@@ -619,40 +619,80 @@ impl Table {
     }
 }
 
+/// Where a parameter is stored in [`Params`]: a real field or a Boolean flag.
+#[derive(Debug, PartialEq)]
+pub enum Place<R, F> {
+    /// A real parameter.
+    Real(R),
+    /// A Boolean parameter.
+    Flag(F),
+}
+
+/// The one mapping from a settable parameter family (element `i`, 0-based) to its field in
+/// [`Params`], expanded for shared and for mutable access.
+macro_rules! param_place {
+    ($p:expr, $var:expr, $i:expr, $get:ident, $($mut_:ident)?) => {{
+        let (p, i) = ($p, $i);
+        match $var {
+            Var::L => Some(Place::Real(& $($mut_)? p.l)),
+            Var::M => Some(Place::Real(& $($mut_)? p.m)),
+            Var::J => Some(Place::Real(& $($mut_)? p.j)),
+            Var::C0 => Some(Place::Real(& $($mut_)? p.c0)),
+            Var::G => Some(Place::Real(& $($mut_)? p.g)),
+            Var::KGndL => Some(Place::Real(& $($mut_)? p.k_gnd_l)),
+            Var::KGndR => Some(Place::Real(& $($mut_)? p.k_gnd_r)),
+            Var::K => p.k.$get(i).map(Place::Real),
+            Var::M0 => p.m0.$get(i).map(Place::Real),
+            Var::F => p.f.$get(i).map(Place::Real),
+            Var::HInt => Some(Place::Real(& $($mut_)? p.h_int)),
+            Var::InitStatic => Some(Place::Flag(& $($mut_)? p.init_static)),
+            Var::Impactor => Some(Place::Flag(& $($mut_)? p.impactor)),
+            Var::MD => Some(Place::Real(& $($mut_)? p.m_d)),
+            Var::KD => Some(Place::Real(& $($mut_)? p.k_d)),
+            Var::CD => Some(Place::Real(& $($mut_)? p.c_d)),
+            Var::DropHeight => Some(Place::Real(& $($mut_)? p.drop_height)),
+            Var::LD => Some(Place::Real(& $($mut_)? p.l_d)),
+            Var::YLStart => p.q_start.$get(0).map(Place::Real),
+            Var::Theta1Start => p.q_start.$get(1).map(Place::Real),
+            Var::AlphaStart => p.q_start.$get(2 + i).map(Place::Real),
+            _ => None,
+        }
+    }};
+}
+
+/// The field of settable parameter family `var` (element `i`, 0-based) in `p`; `None` for any
+/// other variable.
+pub fn param_ref(p: &Params, var: Var, i: usize) -> Option<Place<&f64, &bool>> {
+    param_place!(p, var, i, get,)
+}
+
+/// The field of settable parameter family `var` (element `i`, 0-based) in `p`, writable.
+pub fn param_mut(p: &mut Params, var: Var, i: usize) -> Option<Place<&mut f64, &mut bool>> {
+    param_place!(p, var, i, get_mut, mut)
+}
+
+/// The value of a parameter (Booleans as 0/1, the constant `N` as its value), or `None` for any
+/// other variable.
+pub fn param_value(p: &Params, var: Var, i: usize) -> Option<f64> {
+    if var == Var::N {
+        return Some(p.n as f64);
+    }
+    param_ref(p, var, i).map(|place| match place {
+        Place::Real(x) => *x,
+        Place::Flag(b) => f64::from(u8::from(*b)),
+    })
+}
+
 /// The start value of a variable as the model description states it, from the defaults for the
 /// table's `N` (parameters) or zero (inputs); `None` where no start is written.
 pub fn start_value(v: &Variable, defaults: &Params) -> Option<f64> {
     if !v.family.has_start() {
         return None;
     }
-    let i = v.element();
-    let p = defaults;
-    Some(match v.family.var {
-        Var::N => p.n as f64,
-        Var::L => p.l,
-        Var::M => p.m,
-        Var::J => p.j,
-        Var::C0 => p.c0,
-        Var::G => p.g,
-        Var::KGndL => p.k_gnd_l,
-        Var::KGndR => p.k_gnd_r,
-        Var::K => p.k[i],
-        Var::M0 => p.m0[i],
-        Var::F => p.f[i],
-        Var::HInt => p.h_int,
-        Var::InitStatic => f64::from(u8::from(p.init_static)),
-        Var::Impactor => f64::from(u8::from(p.impactor)),
-        Var::MD => p.m_d,
-        Var::KD => p.k_d,
-        Var::CD => p.c_d,
-        Var::DropHeight => p.drop_height,
-        Var::LD => p.l_d,
-        Var::YLStart => p.q_start[0],
-        Var::Theta1Start => p.q_start[1],
-        Var::AlphaStart => p.q_start[2 + i],
-        Var::TR | Var::MR => 0.0,
-        _ => return None,
-    })
+    match v.family.var {
+        Var::TR | Var::MR => Some(0.0),
+        var => param_value(defaults, var, v.element()),
+    }
 }
 
 #[cfg(test)]
