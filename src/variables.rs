@@ -522,6 +522,10 @@ impl std::error::Error for LookupError {}
 
 impl Table {
     /// The table for `n ≥ 2` links.
+    ///
+    /// # Panics
+    /// If `n < 2`, or if the value references would not fit in 32 bits (`n` beyond ~390 million,
+    /// far above `MAX_LINKS`); every caller checks `n` first.
     pub fn new(n: usize) -> Table {
         assert!(n >= 2, "a table needs N >= 2");
         let mut offsets = Vec::with_capacity(FAMILIES.len());
