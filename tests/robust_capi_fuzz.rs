@@ -220,11 +220,13 @@ const VALUES: [f64; 12] = [
 ];
 
 impl World {
+    /// The live handle in `slot`, if any.
+    fn live(&self, slot: usize) -> Option<&Handle> {
+        self.slots.get(slot).and_then(Option::as_ref)
+    }
+
     fn handle(&self, slot: usize) -> *mut Model {
-        self.slots
-            .get(slot)
-            .and_then(Option::as_ref)
-            .map_or(null_mut(), |h| h.m)
+        self.live(slot).map_or(null_mut(), |h| h.m)
     }
 
     /// Checks a return code: valid, not a panic, `want` if given, a message on failure.
@@ -345,14 +347,10 @@ impl World {
 
     fn set(&mut self, slot: usize, name: u8, value: u8, by_vr: bool) -> R {
         let m = self.handle(slot);
-        let n = self
-            .slots
-            .get(slot)
-            .and_then(Option::as_ref)
-            .map_or(6, |h| h.n);
+        let n = self.live(slot).map_or(6, |h| h.n);
         let name = name_of(name, n);
         let x = VALUES[value as usize % VALUES.len()];
-        let h = self.slots.get(slot).and_then(Option::as_ref);
+        let h = self.live(slot);
         let var = h.and_then(|h| name.as_deref().and_then(|s| h.table.by_name(s).ok()));
         let want = if m.is_null() || name.is_none() {
             E_NULL
@@ -397,18 +395,12 @@ impl World {
 
     fn get(&mut self, slot: usize, name: u8, null_out: bool, by_vr: bool) -> R {
         let m = self.handle(slot);
-        let n = self
-            .slots
-            .get(slot)
-            .and_then(Option::as_ref)
-            .map_or(6, |h| h.n);
+        let n = self.live(slot).map_or(6, |h| h.n);
         let name = name_of(name, n);
         let c = name.as_ref().map(|s| CString::new(s.as_str()).unwrap());
         let cp = c.as_ref().map_or(null(), |c| c.as_ptr());
         let known = self
-            .slots
-            .get(slot)
-            .and_then(Option::as_ref)
+            .live(slot)
             .and_then(|h| name.as_deref().and_then(|s| h.table.by_name(s).ok()));
         let mut v = f64::NAN;
         let out: *mut f64 = if null_out { null_mut() } else { &mut v };
@@ -455,11 +447,7 @@ impl World {
 
     fn initialize(&mut self, slot: usize) -> R {
         let m = self.handle(slot);
-        let init = self
-            .slots
-            .get(slot)
-            .and_then(Option::as_ref)
-            .map(|h| h.init);
+        let init = self.live(slot).map(|h| h.init);
         // SAFETY: NULL or live.
         let rc = unsafe { sstruct_initialize(m) };
         let want = match init {
@@ -493,11 +481,7 @@ impl World {
 
     fn step(&mut self, slot: usize, dt: u8, to: bool) -> R {
         let m = self.handle(slot);
-        let (init, time) = self
-            .slots
-            .get(slot)
-            .and_then(Option::as_ref)
-            .map_or((false, 0.0), |h| (h.init, h.time));
+        let (init, time) = self.live(slot).map_or((false, 0.0), |h| (h.init, h.time));
         let d = match dt {
             0..=199 => [1e-3, 1e-3, 2e-4, 5e-3][dt as usize % 4],
             200..=209 => 0.0,
@@ -597,16 +581,8 @@ impl World {
 
     fn array(&mut self, slot: usize, base: u8, len: u8, set: bool, bad: bool) -> R {
         let m = self.handle(slot);
-        let n = self
-            .slots
-            .get(slot)
-            .and_then(Option::as_ref)
-            .map_or(6, |h| h.n);
-        let init = self
-            .slots
-            .get(slot)
-            .and_then(Option::as_ref)
-            .is_some_and(|h| h.init);
+        let n = self.live(slot).map_or(6, |h| h.n);
+        let init = self.live(slot).is_some_and(|h| h.init);
         let (name, true_len): (Option<&CStr>, Option<usize>) = match base % 7 {
             0 => (Some(c"theta"), Some(n)),
             1 => (Some(c"alpha"), Some(n - 1)),
@@ -723,7 +699,7 @@ impl World {
         let m = self.handle(slot);
         // SAFETY: NULL or live.
         let (nl, nv) = unsafe { (sstruct_n_links(m), sstruct_n_variables(m)) };
-        let h = self.slots.get(slot).and_then(Option::as_ref);
+        let h = self.live(slot);
         let (want_nl, want_nv) = h.map_or((0, 0), |h| (h.n, h.table.len()));
         if (nl, nv) != (want_nl, want_nv) {
             return Err(fail(format!(
