@@ -227,8 +227,12 @@ fn absurd_parameters_never_panic() {
             match Simulation::new(p.clone(), Loads::tip(1.0, 0.0), 0.0) {
                 Err(InitError::Param(e)) => {
                     let family = e.name().split('[').next().unwrap().to_string();
+                    // the node mass matrix is a constraint on m, J and l together: its error
+                    // names one of them, and one of them must have been changed
+                    let mass = matches!(e, ParamError::MassSingular { .. })
+                        && ["m", "J", "l"].iter().any(|n| changed.contains(n));
                     assert!(
-                        changed.contains(&family.as_str()) || family == "h_int",
+                        changed.contains(&family.as_str()) || family == "h_int" || mass,
                         "error {e} names an unchanged parameter"
                     );
                 }
@@ -251,5 +255,30 @@ fn absurd_parameters_never_panic() {
             }
         }));
         assert!(result.is_ok(), "panicked on {label}");
+    }
+}
+
+/// A node mass matrix that double precision cannot factor (each of m, J, l valid on its own) is
+/// refused with a message naming the parameter to change, never integrated into garbage.
+#[test]
+fn a_mass_matrix_lost_to_round_off_is_refused_by_name() {
+    for (name, set) in [
+        ("J", (|p: &mut Params| p.j = 1e300) as fn(&mut Params)),
+        ("l", |p: &mut Params| p.l = 1e-160),
+        ("J", |p: &mut Params| p.m = 1e-300),
+    ] {
+        let mut p = Params::paper_rig();
+        set(&mut p);
+        match Simulation::new(p, Loads::default(), 0.0) {
+            Err(InitError::Param(e @ ParamError::MassSingular { .. })) => {
+                assert_eq!(e.name(), name, "{e}");
+                assert!(
+                    e.to_string().contains("singular in double precision"),
+                    "{e}"
+                );
+            }
+            Err(other) => panic!("{name}: expected MassSingular, got {other}"),
+            Ok(_) => panic!("{name}: a singular mass matrix was accepted"),
+        }
     }
 }

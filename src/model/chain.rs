@@ -28,6 +28,7 @@
 use super::atan::atan_lanes;
 use super::joint::JointLaw;
 use super::params::{ParamError, Params};
+use super::tridiag::Twisted;
 use std::f64::consts::FRAC_2_PI;
 
 /// The inputs, held constant over a communication step: the external loads at the tip (paper's
@@ -325,9 +326,8 @@ pub struct Chain {
     mass_off: f64,
     /// Diagonal of the node mass matrix (kg).
     mass_diag: Vec<f64>,
-    /// Thomas factors: `c_k = e / w_k`, `inv_w_k = 1 / w_k`.
-    thomas_c: Vec<f64>,
-    thomas_inv_w: Vec<f64>,
+    /// The mass matrix factored from both ends ([`Twisted`]).
+    mass_factors: Twisted,
     impactor: Option<Impactor>,
     contact: Option<Contact>,
     /// `alpha_stop_i` (rad), per joint; 0 = no stop.
@@ -350,15 +350,21 @@ impl Chain {
         mass_diag[0] = a + b;
         mass_diag[n] = a + b;
         let mass_off = a - b;
-        let mut thomas_c = vec![0.0; n + 1];
-        let mut thomas_inv_w = vec![0.0; n + 1];
-        let mut c_prev = 0.0;
-        for kk in 0..=n {
-            let w = mass_diag[kk] - mass_off * c_prev;
-            thomas_inv_w[kk] = 1.0 / w;
-            c_prev = mass_off / w;
-            thomas_c[kk] = c_prev;
-        }
+        // positive definite for every m, J > 0 (see NotPositiveDefinite), but it can overflow
+        // or be singular to round-off
+        let mass_factors =
+            Twisted::new(&mass_diag, mass_off).map_err(|_| ParamError::MassSingular {
+                name: if !b.is_finite() {
+                    "l"
+                } else if !(a + b).is_finite() {
+                    "m"
+                } else {
+                    "J"
+                },
+                m: p.m,
+                j: p.j,
+                l: p.l,
+            })?;
         Ok(Chain {
             n,
             l: p.l,
@@ -374,8 +380,7 @@ impl Chain {
             k: p.k.clone(),
             mass_off,
             mass_diag,
-            thomas_c,
-            thomas_inv_w,
+            mass_factors,
             impactor: p.impactor.then_some(Impactor {
                 m_d: p.m_d,
                 k_d: p.k_d,
@@ -535,7 +540,7 @@ impl Chain {
         }
     }
 
-    /// Solves `M_p x = b` in place with the precomputed Thomas factors (O(N), no allocation).
+    /// Solves `M_p x = b` in place with the precomputed twisted factors (O(N), no allocation).
     #[inline]
     pub fn solve_mass(&self, b: &mut [f64]) {
         self.solve_mass_n(self.n, b)
@@ -544,21 +549,7 @@ impl Chain {
     /// [`Chain::solve_mass`] for `n = N` given by the caller, so that a constant `n` unrolls.
     #[inline(always)]
     fn solve_mass_n(&self, n: usize, b: &mut [f64]) {
-        let e = self.mass_off;
-        let (c, inv_w) = (&self.thomas_c[..=n], &self.thomas_inv_w[..=n]);
-        let b = &mut b[..=n];
-        // zipped slices rather than indices: no bounds checks and no inclusive-range
-        // bookkeeping in the general (run-time N) copy; the same sweeps in the same order
-        let mut prev = 0.0;
-        for (b_k, &inv_w_k) in b.iter_mut().zip(inv_w) {
-            prev = (*b_k - e * prev) * inv_w_k;
-            *b_k = prev;
-        }
-        let mut next = b[n];
-        for (b_k, &c_k) in b[..n].iter_mut().zip(&c[..n]).rev() {
-            next = *b_k - c_k * next;
-            *b_k = next;
-        }
+        self.mass_factors.solve(n, b)
     }
 
     /// Generalised forces on the nodes, `Q = −∂V/∂p − ∂R/∂ṗ` (N), for node heights `p`,
@@ -595,14 +586,33 @@ impl Chain {
         // pair the alpha and alpha_dot stencils into 2-lane vectors, whose shuffles and spills
         // around the atan call cost ≈ 15 % at N = 6 (benches/rk4.rs). Same arithmetic either way.
         // (1) dampers, c0 alpha_dot_i, and their power
-        let mut power = 0.0;
-        for (v3, q_i) in v.windows(3).zip(&mut q[1..n]) {
-            // v3 = [v_{i−1}, v_i, v_{i+1}]
+        // The power is summed in four lanes, joint i into lane (i − 1) mod 4: one running sum
+        // is a loop-carried chain of additions (one add latency per joint, ≈ 20 % of an RK4
+        // step at N = 600); four let them overlap. A fixed order, so the same bits every run.
+        const POWER_LANES: usize = 4;
+        let mut power = [0.0f64; POWER_LANES];
+        let dampers = &mut q[1..n];
+        let mut blocks = dampers.chunks_exact_mut(POWER_LANES);
+        let mut first = 0; // joint first + 1 is the block's first
+        for block in &mut blocks {
+            // v3 windows of the block: v_{i−1} … v_{i+4}
+            let v6 = &v[first..first + POWER_LANES + 2];
+            for (j, q_i) in block.iter_mut().enumerate() {
+                let alpha_dot = (v6[j + 2] - 2.0 * v6[j + 1] + v6[j]) * inv_l;
+                let damping = c0 * alpha_dot;
+                power[j] += damping * alpha_dot;
+                *q_i = damping;
+            }
+            first += POWER_LANES;
+        }
+        let tail = blocks.into_remainder();
+        for ((j, q_i), v3) in tail.iter_mut().enumerate().zip(v[first..].windows(3)) {
             let alpha_dot = (v3[2] - 2.0 * v3[1] + v3[0]) * inv_l;
             let damping = c0 * alpha_dot;
-            power += damping * alpha_dot;
+            power[j] += damping * alpha_dot;
             *q_i = damping;
         }
+        let power = (power[0] + power[1]) + (power[2] + power[3]);
         // (2) joint laws, Eq. 1: s_i = (M_i(alpha_i) + c0 alpha_dot_i)/l, eight joints at a
         // time so that their arctangents run as SIMD (model::atan: 8 lanes keep four SSE2
         // vectors in flight; 2 or 4 lanes were slower at N = 6, AVX2 no faster anywhere)
@@ -639,20 +649,22 @@ impl Chain {
         let mut s_prev = 0.0; // s_{i−1}
         let mut s_cur = 0.0; // s_i, for the node being assembled
         let (q_0, joints) = q.split_first_mut().expect("N + 1 nodes");
-        *q_0 = -0.5 * w;
         // `node` is node i−1 while q_i (joint i's s_i) is read: references rather than
-        // indices, so the general (run-time N) copy has no bounds checks; the same sums
+        // indices, so the general (run-time N) copy has no bounds checks. Node i−1 is written
+        // whole once s_i is known, its own weight `weight` plus the stencil: no store is read
+        // back (a read-modify-write of node i−1 right after storing it waits on
+        // store-to-load forwarding every joint)
+        let mut weight = -0.5 * w; // node i−1's share of the links' weight
         let mut node = q_0;
         for q_i in &mut joints[..n - 1] {
             let s = *q_i;
-            // node i−1 is complete once s_i is known
-            *node += 2.0 * s_cur - s_prev - s;
+            *node = weight + (2.0 * s_cur - s_prev - s);
             s_prev = s_cur;
             s_cur = s;
-            *q_i = -w;
+            weight = -w;
             node = q_i;
         }
-        q[n - 1] += 2.0 * s_cur - s_prev;
+        *node = -w + (2.0 * s_cur - s_prev);
         q[n] = -0.5 * w - s_cur;
         // Ground springs (Eq. 15): k_gnd_l on y_l = p_0, k_gnd_r on theta_1 = (p_1 − p_0)/l.
         let r = self.k_gnd_r * (p[1] - p[0]) * inv_l * inv_l;

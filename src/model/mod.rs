@@ -17,6 +17,7 @@ pub mod joint;
 pub mod outputs;
 pub mod params;
 pub mod statics;
+pub mod tridiag;
 
 pub use chain::{Chain, Energies, Loads};
 pub use joint::JointLaw;

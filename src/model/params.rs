@@ -446,6 +446,20 @@ pub enum ParamError {
         /// The largest stable step (s), from the stiffest mode at `alpha = 0`.
         limit: f64,
     },
+    /// `m`, `J` and `l` are each valid but the node mass matrix (link k adds
+    /// `[[a+b, a−b], [a−b, a+b]]`, `a = m/4`, `b = J/l²`) has no finite positive pivots in double
+    /// precision: `J/l²` or `m/4 + J/l²` overflows, or `J/l²` dwarfs `m/4` so far that the
+    /// beam's translation (whose mass is `a`) is lost to round-off.
+    MassSingular {
+        /// The parameter to change: `l` when `J/l²` overflows, `m` when `m/4 + J/l²` does, else `J`.
+        name: &'static str,
+        /// Link mass (kg), as given.
+        m: f64,
+        /// Link inertia (kg m²).
+        j: f64,
+        /// Link length (m).
+        l: f64,
+    },
 }
 
 impl ParamError {
@@ -458,6 +472,7 @@ impl ParamError {
             | ParamError::NotPositive { name, .. }
             | ParamError::Negative { name, .. } => name,
             ParamError::StepTooLarge { .. } => "h_int",
+            ParamError::MassSingular { name, .. } => name,
         }
     }
 }
@@ -490,6 +505,14 @@ impl fmt::Display for ParamError {
                 f,
                 "h_int = {h_int:e} s exceeds the RK4 stability limit {limit:.3e} s of the stiffest \
                  mode (joint stiffness 2 M0 f/pi + k at alpha = 0); choose h_int <= {limit:.3e} s"
+            ),
+            ParamError::MassSingular { name, m, j, l } => write!(
+                f,
+                "{name}: m = {m:e} kg, J = {j:e} kg m^2, l = {l:e} m give a node mass matrix \
+                 (m/4 = {:e} kg, J/l^2 = {:e} kg) that is singular in double precision or \
+                 overflows: J/l^2 must be finite and not dwarf m/4",
+                0.25 * m,
+                j / (l * l)
             ),
         }
     }
