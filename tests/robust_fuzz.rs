@@ -37,8 +37,10 @@
 mod fmi2;
 
 use fmi2::*;
+#[path = "robust/seeded.rs"]
+mod seeded;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestCaseError, TestRunner};
+use proptest::test_runner::{Config, TestCaseError};
 use sstruct::model::params::{rule_of, Rule};
 use sstruct::variables::{Causality, Table, VarType, Variability};
 use std::cell::RefCell;
@@ -1842,7 +1844,7 @@ fn random_call_sequences_keep_every_invariant() {
     let env = Env::new();
     let stats = RefCell::new(Stats::default());
     watchdog(Duration::from_secs(900));
-    let mut runner = TestRunner::new(Config {
+    let mut runner = seeded::runner(Config {
         cases,
         failure_persistence: None,
         max_shrink_iters: 2000,
@@ -1876,8 +1878,9 @@ fn random_call_sequences_keep_every_invariant() {
     let mut err = std::io::stderr();
     let _ = writeln!(
         err,
-        "robust_fuzz: {cases} sequences, {} fmi2 calls in {:.1} s (statuses OK/Warning/Discard/\
-         Error: {:?})",
+        "robust_fuzz: {cases} sequences (seed {}), {} fmi2 calls in {:.1} s (statuses \
+         OK/Warning/Discard/Error: {:?})",
+        seeded::seed(),
         stats.calls,
         elapsed.as_secs_f64(),
         &stats.statuses[..4]

@@ -22,8 +22,10 @@
 //! `ROBUST_FUZZ3_CASES` sequences (default 100 000 in release, 3 000 in a debug build); counts,
 //! time and state coverage are printed on stderr.
 
+#[path = "robust/seeded.rs"]
+mod seeded;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestCaseError, TestRunner};
+use proptest::test_runner::{Config, TestCaseError};
 use sstruct::description3;
 use sstruct::fmi3::functions::*;
 use sstruct::fmi3::types::*;
@@ -716,7 +718,7 @@ fn random_fmi3_call_sequences_keep_every_invariant() {
         } else {
             100_000
         });
-    let mut runner = TestRunner::new(Config {
+    let mut runner = seeded::runner(Config {
         cases,
         failure_persistence: None,
         max_shrink_iters: 2000,
@@ -746,7 +748,8 @@ fn random_fmi3_call_sequences_keep_every_invariant() {
     let mut err = std::io::stderr();
     let _ = writeln!(
         err,
-        "robust_fuzz3: {cases} sequences, {calls} fmi3 calls in {:.1} s (statuses OK/Warning/Discard/Error: {:?}), {} (function, state) pairs",
+        "robust_fuzz3: {cases} sequences (seed {}), {calls} fmi3 calls in {:.1} s (statuses OK/Warning/Discard/Error: {:?}), {} (function, state) pairs",
+        seeded::seed(),
         start.elapsed().as_secs_f64(),
         &statuses[..4],
         coverage.len()
