@@ -3,13 +3,17 @@
 //! The hot path evaluates `4 (N − 1)` arctangents per RK4 step; libm's scalar `atan` was ≈ 40 %
 //! of the step. This is the classic Cephes rational approximation (S. L. Moshier, `atan.c`:
 //! reduction to `|x| ≤ 0.66` by `x`, `(x − 1)/(x + 1)` or `−1/x`, then
-//! `x + x z P(z)/Q(z)`, `z = x²`, P and Q of degree 4 and 5), written without branches so that
-//! eight lanes run as SIMD ([`atan8`]). Accuracy: within 1 ulp of glibc's `atan` over
-//! `±[1e-300, 1e300]` (tests below); exact at ±0, ±inf, NaN.
+//! `x + x z P(z)/Q(z)`, `z = x²`, P and Q of degree 4 and 5), written without branches on
+//! [`F64x2`] pairs (SSE2, NEON) so that eight lanes run as four SIMD pairs ([`atan8`]): written
+//! on plain `f64` the compiler ran the lanes as scalar code and made the reduction's selects
+//! branches. Accuracy: within 1 ulp of glibc's `atan` over `±[1e-300, 1e300]` (tests below);
+//! exact at ±0, ±inf, NaN.
 //!
 //! Determinism: the same IEEE operations in the same order on every lane; Rust never contracts
-//! `a * b + c` into an FMA, so the results are the same bits on every machine and every lane.
+//! `a * b + c` into an FMA, so the results are the same bits on every machine and every lane
+//! (x86-64 and aarch64 compared bit for bit by `scripts/test.d/fmi3-platforms.sh`).
 
+use super::simd::F64x2;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
 /// Numerator coefficients of the rational approximation (Cephes `atan.c`, `P`), highest first,
@@ -42,85 +46,91 @@ const MID: f64 = 0.66;
 /// a quarter of an ulp of `x`), and the approximation's `x³` would underflow.
 const TINY: f64 = 7.450_580_596_923_828e-9;
 
-/// `atan(x)` of one lane, branch-free (selects only), in radians.
+/// `atan(u)` of two lanes (rad), branch-free: the argument reduction is a pair of selects.
 ///
 /// A lane with `|u| < TINY` returns `u`: exactly what [`rational`] gives it (proved in
 /// [`rational`]'s note and tested), while [`rational`] runs on `TINY` instead, because its `x³`
 /// would underflow to a subnormal number, which costs a microcode assist of ≈ 100 cycles on
-/// x86-64. A beam's far end holds such arguments while a wave has not yet reached it (issue 12:
-/// ≈ 1.6× at N = 600).
+/// x86-64. `REDUCE = false` is for lanes all known to be `≤ MID`, which need no reduction:
+/// [`rational`] then skips a division by 1 (exact), so the result is the same bits.
 #[inline(always)]
-fn lane(u: f64) -> f64 {
-    let tiny = u.abs() < TINY;
-    let full = rational(if tiny { TINY } else { u.abs() }, u);
-    if tiny {
-        u
-    } else {
-        full
-    }
+fn lanes2<const REDUCE: bool>(u: F64x2) -> F64x2 {
+    let x = u.abs();
+    let tiny = x.lt(F64x2::splat(TINY));
+    let full = rational::<REDUCE>(tiny.select(F64x2::splat(TINY), x), u);
+    tiny.select(u, full)
 }
 
-/// The Cephes approximation of `atan(u)` (rad), `x = |u|`, branch-free.
+/// The Cephes approximation of `atan(u)` (rad) for two lanes, `x = |u|`, branch-free; with
+/// `REDUCE = false` only for `x ≤ MID` (no reduction, `xr = x/1 = x`).
 ///
 /// For `x < TINY` it returns `u` exactly: `xr = x / 1`, `r = z P(z)/Q(z) ∈ (−z/3·1.01, 0]`, so
 /// `|xr r| < x·2^-54/3`, below half the ulp of `x` even on the lower side of a power of two
 /// (`x·2^-54`): `xr r + xr` rounds to `x`; adding `corr = 0` and `y0 = 0` keeps it, and
 /// `copysign` restores `u` (zeros and subnormals included).
 #[inline(always)]
-fn rational(x: f64, u: f64) -> f64 {
-    let big = x > T3P8;
-    let mid = x > MID;
-    let num = if big {
-        -1.0
-    } else if mid {
-        x - 1.0
+fn rational<const REDUCE: bool>(x: F64x2, u: F64x2) -> F64x2 {
+    let s = F64x2::splat;
+    let (xr, y0, corr) = if REDUCE {
+        let big = x.gt(s(T3P8));
+        let mid = x.gt(s(MID));
+        let one = s(1.0);
+        // x ≤ 0.66: x/1; 0.66 < x ≤ tan(3π/8): (x − 1)/(x + 1) and π/4; above: −1/x and π/2
+        let num = big.select(s(-1.0), mid.select(x - one, x));
+        let den = big.select(x, mid.select(x + one, one));
+        let y0 = big.select(s(FRAC_PI_2), mid.select(s(FRAC_PI_4), s(0.0)));
+        let corr = big.select(s(MOREBITS), mid.select(s(0.5 * MOREBITS), s(0.0)));
+        (num / den, y0, corr)
     } else {
-        x
+        (x, s(0.0), s(0.0))
     };
-    let den = if big {
-        x
-    } else if mid {
-        x + 1.0
-    } else {
-        1.0
-    };
-    let (y0, corr) = if big {
-        (FRAC_PI_2, MOREBITS)
-    } else if mid {
-        (FRAC_PI_4, 0.5 * MOREBITS)
-    } else {
-        (0.0, 0.0)
-    };
-    let xr = num / den;
     let z = xr * xr;
-    let pz = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
-    let qz = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
+    let pz = (((s(P[0]) * z + s(P[1])) * z + s(P[2])) * z + s(P[3])) * z + s(P[4]);
+    let qz = ((((z + s(Q[0])) * z + s(Q[1])) * z + s(Q[2])) * z + s(Q[3])) * z + s(Q[4]);
     let r = z * pz / qz;
     (y0 + (xr * r + xr + corr)).copysign(u)
 }
 
-/// `atan(x)` (rad), the same approximation as [`atan8`] for a single argument.
+/// `atan(x)` (rad), the same approximation as [`atan8`] for a single argument (its first lane,
+/// so the same instructions and the same bits).
 #[inline]
 pub fn atan(x: f64) -> f64 {
-    lane(x)
+    lanes2::<true>(F64x2::splat(x)).to_array()[0]
 }
 
-/// `atan` of eight arguments (rad), lane by lane the same operations as [`atan`]: the compiler
-/// runs them as SIMD (four SSE2 vectors in flight on x86-64), which is ≈ 1.6× libm's scalar
-/// throughput. Bit-identical to eight calls of [`atan`].
+/// `atan` of eight arguments (rad), lane by lane the same operations as [`atan`], as four SIMD
+/// pairs ([`F64x2`]) whose divisions overlap. Bit-identical to eight calls of [`atan`].
 #[inline(always)]
 pub fn atan8(u: [f64; 8]) -> [f64; 8] {
     atan_lanes(u)
 }
 
-/// `atan` of `L` arguments (rad), lane by lane the same operations as [`atan`] (SIMD where the
-/// compiler can pair lanes): a beam's last, partial block of joints uses exactly as many lanes
-/// as it has joints. Bit-identical to `L` calls of [`atan`].
+/// `atan` of `L` arguments (rad, `L` even), lane by lane the same operations as [`atan`], as
+/// `L/2` SIMD pairs. Bit-identical to `L` calls of [`atan`].
+///
+/// The block takes one of three paths by its largest `|u|`, each giving every lane the bits
+/// the full approximation gives it: all below `TINY`, `u` itself; all `≤ MID`, no reduction
+/// (a division fewer); else the full reduction. A long beam's joints far from a disturbance
+/// sit at tiny angles for many steps, so the test is well predicted there (issue 12: at
+/// N = 600 the tiny path halves the cost of a step).
 #[inline(always)]
 pub fn atan_lanes<const L: usize>(u: [f64; L]) -> [f64; L] {
+    const { assert!(L % 2 == 0, "atan_lanes takes pairs of lanes") };
+    // `&`, not `&&`: no branch per lane. NaN compares false, so a NaN lane takes the full path.
+    let all = |small: fn(f64) -> bool| u.iter().fold(true, |all, &v| all & small(v.abs()));
+    if all(|x| x < TINY) {
+        return u;
+    }
     let mut out = [0.0; L];
-    for j in 0..L {
-        out[j] = lane(u[j]);
+    let pairs = out.chunks_exact_mut(2).zip(u.chunks_exact(2));
+    if all(|x| x <= MID) {
+        for (o, u) in pairs {
+            o.copy_from_slice(&lanes2::<false>(F64x2::from_array([u[0], u[1]])).to_array());
+        }
+    } else {
+        for (o, u) in pairs {
+            o.copy_from_slice(&lanes2::<true>(F64x2::from_array([u[0], u[1]])).to_array());
+        }
     }
     out
 }
@@ -128,6 +138,11 @@ pub fn atan_lanes<const L: usize>(u: [f64; L]) -> [f64; L] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// [`super::rational`] of one argument (its first lane).
+    fn rational(x: f64, u: f64) -> f64 {
+        super::rational::<true>(F64x2::splat(x), F64x2::splat(u)).to_array()[0]
+    }
 
     /// The shortcut for tiny arguments changes no bit: the approximation itself returns `u`
     /// there, down through the subnormals to ±0, at and around powers of two.

@@ -614,8 +614,8 @@ impl Chain {
         }
         let power = (power[0] + power[1]) + (power[2] + power[3]);
         // (2) joint laws, Eq. 1: s_i = (M_i(alpha_i) + c0 alpha_dot_i)/l, eight joints at a
-        // time so that their arctangents run as SIMD (model::atan: 8 lanes keep four SSE2
-        // vectors in flight; 2 or 4 lanes were slower at N = 6, AVX2 no faster anywhere)
+        // time so that their arctangents run as four SIMD pairs whose divisions overlap
+        // (model::atan), and a block of joints at tiny angles costs almost nothing
         let mut i = 1;
         while i + 8 <= n {
             self.joint_laws::<8>(i, p, q);
@@ -623,7 +623,7 @@ impl Chain {
         }
         if i < n {
             // the last, partial block, as many lanes used as joints are left: six lanes (three
-            // SSE2 vectors) when they suffice, as for the paper's 5 joints, else eight (at a
+            // SIMD pairs) when they suffice, as for the paper's 5 joints, else eight (at a
             // run-time N a branch here made N = 6 slower; a compile-time N folds it away)
             if n - i <= 6 {
                 self.joint_laws_partial::<6>(i, n, p, q);

@@ -16,6 +16,7 @@ pub mod dense;
 pub mod joint;
 pub mod outputs;
 pub mod params;
+pub mod simd;
 pub mod statics;
 pub mod tridiag;
 
