@@ -304,6 +304,9 @@ impl Impactor {
     }
 }
 
+/// The largest `N` with its own compiled copy of the derivative ([`Chain::derivative`]).
+const SMALL_N_MAX: usize = 8;
+
 /// The beam's precomputed O(N) operators: joint coefficients and the factored mass matrix.
 #[derive(Clone, Debug)]
 pub struct Chain {
@@ -909,9 +912,25 @@ impl Chain {
             }
             None => (0.0, 0.0),
         };
-        let joint_power = self.forces_in(n, p, v, t_tip, loads.m_r, a, regimes);
-        self.add_base_forces(loads, a);
-        self.solve_mass_n(n, a);
+        let joint_power = if N == 0 {
+            let power = self.forces_in(n, p, v, t_tip, loads.m_r, a, regimes);
+            self.add_base_forces(loads, a);
+            self.solve_mass_n(n, a);
+            power
+        } else {
+            // A small beam's forces and accelerations in a local array: every index is a
+            // constant here, so the compiler keeps the whole evaluation in registers instead
+            // of storing each pass's results into `a` and loading them back in the next
+            // (store-to-load forwarding on the critical path of every pass). The same
+            // operations, so the same bits.
+            let mut q = [0.0; SMALL_N_MAX + 1];
+            let q = &mut q[..=n];
+            let power = self.forces_in(n, p, v, t_tip, loads.m_r, q, regimes);
+            self.add_base_forces(loads, q);
+            self.solve_mass_n(n, q);
+            a.copy_from_slice(q);
+            power
+        };
         let omega_tip = (v[n] - v[n - 1]) * self.inv_l;
         dext[0] = if self.impactor.is_some() { v_m } else { 0.0 };
         dext[1] = dv_m;
