@@ -84,10 +84,16 @@ fn rational<const REDUCE: bool>(x: F64x2, u: F64x2) -> F64x2 {
     } else {
         (x, s(0.0), s(0.0))
     };
+    // z P(z) and Q(z) by Estrin's scheme: powers z², z⁴ and independent pairs rather than one
+    // Horner chain, which halves the latency before the division (the rig's RK4 stages wait
+    // on it). Every coefficient of P is negative and of Q positive, and z ≥ 0, so no sum
+    // cancels and the grouping costs no accuracy (within 1 ulp of libm, tested).
     let z = xr * xr;
-    let pz = (((s(P[0]) * z + s(P[1])) * z + s(P[2])) * z + s(P[3])) * z + s(P[4]);
-    let qz = ((((z + s(Q[0])) * z + s(Q[1])) * z + s(Q[2])) * z + s(Q[3])) * z + s(Q[4]);
-    let r = z * pz / qz;
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let zpz = z4 * (s(P[0]) * z + s(P[1])) + (z2 * (s(P[2]) * z + s(P[3])) + s(P[4]) * z);
+    let qz = z4 * (z + s(Q[0])) + (z2 * (s(Q[1]) * z + s(Q[2])) + (s(Q[3]) * z + s(Q[4])));
+    let r = zpz / qz;
     (y0 + (xr * r + xr + corr)).copysign(u)
 }
 
