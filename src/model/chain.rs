@@ -28,7 +28,7 @@
 use super::atan::atan_lanes;
 use super::joint::JointLaw;
 use super::params::{ParamError, Params};
-use super::tridiag::Twisted;
+use super::tridiag::MassSolver;
 use std::f64::consts::FRAC_2_PI;
 
 /// The inputs, held constant over a communication step: the external loads at the tip (paper's
@@ -329,8 +329,8 @@ pub struct Chain {
     mass_off: f64,
     /// Diagonal of the node mass matrix (kg).
     mass_diag: Vec<f64>,
-    /// The mass matrix factored from both ends ([`Twisted`]).
-    mass_factors: Twisted,
+    /// The mass matrix's solver (its inverse for a small beam, else factored from both ends).
+    mass_factors: MassSolver,
     impactor: Option<Impactor>,
     contact: Option<Contact>,
     /// `alpha_stop_i` (rad), per joint; 0 = no stop.
@@ -356,7 +356,7 @@ impl Chain {
         // positive definite for every m, J > 0 (see NotPositiveDefinite), but it can overflow
         // or be singular to round-off
         let mass_factors =
-            Twisted::new(&mass_diag, mass_off).map_err(|_| ParamError::MassSingular {
+            MassSolver::new(&mass_diag, mass_off).map_err(|_| ParamError::MassSingular {
                 name: if !b.is_finite() {
                     "l"
                 } else if !(a + b).is_finite() {
@@ -543,7 +543,7 @@ impl Chain {
         }
     }
 
-    /// Solves `M_p x = b` in place with the precomputed twisted factors (O(N), no allocation).
+    /// Solves `M_p x = b` in place with the precomputed [`MassSolver`] (O(N), no allocation).
     #[inline]
     pub fn solve_mass(&self, b: &mut [f64]) {
         self.solve_mass_n(self.n, b)

@@ -17,6 +17,11 @@
 //! x_j = y_j/u_j − c_j x_{j+1},   x_{N−j} = ȳ_{N−j}/u_j − c_j x_{N−j−1}     back, outwards
 //! ```
 //!
+//! A beam of at most [`DENSE_MAX`] links skips the sweeps altogether: [`MassSolver`] keeps
+//! `M_p⁻¹` (at most 9 × 9, its columns solved once by the twisted factorization) and multiplies
+//! by it, all products at once and two short sums per row: the rig's RK4 stages wait on the
+//! solve, and a product has a fraction of a sweep's latency.
+//!
 //! `M_p` is symmetric positive definite and diagonally dominant (`2|e| ≤ d` in the interior),
 //! so every pivot is positive and the elimination is as stable from either end. No allocation;
 //! the same operations in the same order for every caller, so the result is the same bits
@@ -129,6 +134,61 @@ impl Twisted {
     }
 }
 
+/// The largest `N` solved by its explicit inverse ([`MassSolver`]).
+pub const DENSE_MAX: usize = 8;
+
+/// `M_p x = b` for a beam of any size: the explicit inverse up to [`DENSE_MAX`] links, the
+/// twisted factorization above.
+#[derive(Clone, Debug)]
+pub struct MassSolver {
+    twisted: Twisted,
+    /// `M_p⁻¹` column by column (`(N + 1)²` entries) for `N ≤ DENSE_MAX`, else empty.
+    inverse: Vec<f64>,
+}
+
+impl MassSolver {
+    /// Factors the matrix (see [`Twisted::new`]) and, for `N ≤ DENSE_MAX`, inverts it.
+    pub fn new(diag: &[f64], off: f64) -> Result<MassSolver, NotPositiveDefinite> {
+        let twisted = Twisted::new(diag, off)?;
+        let n = diag.len() - 1;
+        let mut inverse = Vec::new();
+        if n <= DENSE_MAX {
+            for j in 0..=n {
+                let mut column = vec![0.0; n + 1];
+                column[j] = 1.0;
+                twisted.solve(n, &mut column);
+                inverse.extend_from_slice(&column);
+            }
+        }
+        Ok(MassSolver { twisted, inverse })
+    }
+
+    /// Solves `A x = b` in place for `n = N` given by the caller (a constant `n` unrolls);
+    /// `b` holds at least `N + 1` entries. Which method runs depends on `N` alone, so the result
+    /// is the same bits whether `N` is known at compile time or not.
+    #[inline(always)]
+    pub fn solve(&self, n: usize, b: &mut [f64]) {
+        if n > DENSE_MAX {
+            return self.twisted.solve(n, b);
+        }
+        let rows = n + 1;
+        let inverse = &self.inverse[..rows * rows];
+        let b = &mut b[..rows];
+        // x = Σ_j b_j (column j), the even and the odd columns summed apart: two chains of
+        // additions of half the length, then one more
+        let (mut even, mut odd) = ([0.0; DENSE_MAX + 1], [0.0; DENSE_MAX + 1]);
+        for (j, (column, &b_j)) in inverse.chunks_exact(rows).zip(b.iter()).enumerate() {
+            let sum = if j % 2 == 0 { &mut even } else { &mut odd };
+            for (s, &a) in sum.iter_mut().zip(column) {
+                *s += a * b_j;
+            }
+        }
+        for ((x, e), o) in b.iter_mut().zip(&even).zip(&odd) {
+            *x = e + o;
+        }
+    }
+}
+
 /// The twist row of an `N + 1`-row matrix, `m = ⌈N/2⌉`: `m` rows above it, `N − m` below.
 #[inline(always)]
 const fn twist_row(n: usize) -> usize {
@@ -171,7 +231,10 @@ mod tests {
         let (a, e) = (0.25 * m + j / (l * l), 0.25 * m - j / (l * l));
         for n in [2usize, 3, 4, 5, 6, 7, 8, 9, 60, 601, 6000] {
             let diag = beam_diag(n, a);
-            let f = Twisted::new(&diag, e).unwrap();
+            let (f, dense) = (
+                Twisted::new(&diag, e).unwrap(),
+                MassSolver::new(&diag, e).unwrap(),
+            );
             // a smooth and a rough right-hand side
             for b in [
                 (0..=n).map(|k| (k as f64 * 0.37).sin()).collect::<Vec<_>>(),
@@ -179,20 +242,27 @@ mod tests {
                     .map(|k| if k % 2 == 0 { 1.0 } else { -3.0 })
                     .collect(),
             ] {
-                let mut x = b.clone();
-                f.solve(n, &mut x);
-                let r = times(&diag, e, &x);
-                let scale = b.iter().fold(0.0f64, |s, v| s.max(v.abs()));
-                let res = r
-                    .iter()
-                    .zip(&b)
-                    .fold(0.0f64, |s, (r, b)| s.max((r - b).abs()));
-                // a backward-stable solve of a matrix with condition number ≤ (d + 2|e|)/(d − 2|e|)
-                // ≈ 3 (Gershgorin) leaves a residual of a few ulps of |b|
-                assert!(
-                    res <= 8.0 * f64::EPSILON * scale,
-                    "N = {n}: residual {res:e}"
-                );
+                for method in ["twisted", "mass solver"] {
+                    let mut x = b.clone();
+                    if method == "twisted" {
+                        f.solve(n, &mut x);
+                    } else {
+                        dense.solve(n, &mut x);
+                    }
+                    let r = times(&diag, e, &x);
+                    let scale = b.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+                    let res = r
+                        .iter()
+                        .zip(&b)
+                        .fold(0.0f64, |s, (r, b)| s.max((r - b).abs()));
+                    // a backward-stable solve of a matrix with condition number ≤
+                    // (d + 2|e|)/(d − 2|e|) ≈ 3 (Gershgorin) leaves a residual of a few ulps of
+                    // |b|; the inverse's product adds a rounding per column, within the bound
+                    assert!(
+                        res <= 8.0 * f64::EPSILON * scale,
+                        "N = {n}, {method}: residual {res:e}"
+                    );
+                }
             }
         }
     }
