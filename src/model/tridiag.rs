@@ -6,7 +6,7 @@
 //! chain of dependent multiply–subtracts: its latency, not the arithmetic, bounds the solve
 //! (issue 12's profile: 28 % of an RK4 step at N = 600). Eliminating from **both** ends at once
 //! and meeting at the twist node `m = ⌈N/2⌉` gives two independent chains of half the length
-//! (Parlett & Dhillon's twisted factorizations, *Linear Algebra Appl.* 309, 2000, §3), and the
+//! (a twisted factorization, as in Parlett & Dhillon, *Linear Algebra Appl.* 309, 2000), and the
 //! mirror symmetry makes the lower chain's factors the upper chain's, node `N − j` using those of
 //! node `j`:
 //!
