@@ -98,6 +98,28 @@ impl SwitchedSystem for LoadedChain<'_> {
     }
 }
 
+impl<const N: usize> SwitchedSystem for SizedChain<'_, N> {
+    type Mode = Regimes;
+    #[inline]
+    fn dim(&self) -> usize {
+        OdeSystem::dim(self)
+    }
+    fn guard_count(&self) -> usize {
+        self.chain.guard_count()
+    }
+    fn mode_at(&self, x: &[f64], mode: &mut Regimes) {
+        self.chain.regimes_at(x, mode)
+    }
+    #[inline]
+    fn guards(&self, x: &[f64], mode: &Regimes, g: &mut [f64]) {
+        self.chain.guards(x, mode, g)
+    }
+    #[inline]
+    fn derivative_in(&self, x: &[f64], mode: &Regimes, dx: &mut [f64]) {
+        self.chain.derivative_in_for::<N>(x, self.loads, mode, dx)
+    }
+}
+
 /// A [`SwitchedSystem`] frozen in one mode: a smooth [`OdeSystem`] for RK4.
 struct InMode<'a, S: SwitchedSystem> {
     sys: &'a S,
@@ -665,25 +687,23 @@ impl Simulation {
         }
         let h = interval / n_sub as f64;
         self.x_start.copy_from_slice(&self.x);
-        let sys = LoadedChain {
-            chain: &self.chain,
-            loads: self.loads,
-        };
         // the running maxima follow every substep, so they do not depend on the communication
         // grid (O(N) per substep, ≈ 1/20 of one derivative evaluation; benches/rk4.rs)
         if self.params.locate_events {
-            // the regimes are not state: they are those of the laws at the interval's start
-            sys.mode_at(&self.x, &mut self.regimes);
-            for k in 0..n_sub {
-                let t = t0 + k as f64 * h;
-                let (rk4, regimes) = (&mut self.rk4, &mut self.regimes);
-                if !self.events.step(rk4, &sys, regimes, &mut self.x, t, h) {
-                    let t_bad = t0 + (k + 1) as f64 * h;
-                    return Err(
-                        self.roll_back(format!("the state became non-finite by t = {t_bad} s"))
-                    );
-                }
-                self.chain.update_maxima(&mut self.x);
+            // a copy of the substep loop compiled for each small N, as the plain one below
+            let failed = match self.params.n {
+                2 => self.located_substeps::<2>(t0, n_sub, h),
+                3 => self.located_substeps::<3>(t0, n_sub, h),
+                4 => self.located_substeps::<4>(t0, n_sub, h),
+                5 => self.located_substeps::<5>(t0, n_sub, h),
+                6 => self.located_substeps::<6>(t0, n_sub, h),
+                7 => self.located_substeps::<7>(t0, n_sub, h),
+                8 => self.located_substeps::<8>(t0, n_sub, h),
+                _ => self.located_substeps::<0>(t0, n_sub, h),
+            };
+            if let Some(k) = failed {
+                let t_bad = t0 + (k + 1) as f64 * h;
+                return Err(self.roll_back(format!("the state became non-finite by t = {t_bad} s")));
             }
         } else {
             // a copy of the substep loop compiled for each small N (see Chain::derivative)
@@ -720,6 +740,30 @@ impl Simulation {
         };
         for k in 0..n_sub {
             if !self.rk4.step(&sys, &mut self.x, h) {
+                return Some(k);
+            }
+            self.chain.update_maxima_for::<N>(&mut self.x);
+        }
+        None
+    }
+
+    /// `n_sub` substeps of `h` (s) from `t0` (s) with located switches ([`EventRk4`]) for a
+    /// beam of `N` links known at compile time (`N = 0`: any number), each followed by the
+    /// running maxima; returns the index of the substep that met a non-finite state.
+    #[inline(always)]
+    fn located_substeps<const N: usize>(&mut self, t0: f64, n_sub: u64, h: f64) -> Option<u64> {
+        let sys = SizedChain::<N> {
+            chain: &self.chain,
+            loads: self.loads,
+        };
+        // the regimes are not state: they are those of the laws at the interval's start
+        sys.mode_at(&self.x, &mut self.regimes);
+        for k in 0..n_sub {
+            let t = t0 + k as f64 * h;
+            if !self
+                .events
+                .step(&mut self.rk4, &sys, &mut self.regimes, &mut self.x, t, h)
+            {
                 return Some(k);
             }
             self.chain.update_maxima_for::<N>(&mut self.x);

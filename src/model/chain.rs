@@ -790,6 +790,20 @@ impl Chain {
         self.derivative_with::<N>(x, loads, None, dx)
     }
 
+    /// [`Chain::derivative_in`] compiled for `N` links (`N = 0`: any number), as
+    /// [`Chain::derivative_for`].
+    #[inline(always)]
+    pub(crate) fn derivative_in_for<const N: usize>(
+        &self,
+        x: &[f64],
+        loads: Loads,
+        regimes: &Regimes,
+        dx: &mut [f64],
+    ) {
+        debug_assert!(N == 0 || N == self.n);
+        self.derivative_with::<N>(x, loads, Some(regimes), dx)
+    }
+
     /// [`Chain::update_maxima`] compiled for `N` links (`N = 0`: any number), as
     /// [`Chain::derivative_for`].
     #[inline(always)]
