@@ -71,8 +71,10 @@ fn main() {
         .filter(|a| !a.starts_with('-'))
         .collect();
     let wanted = |what: &str| filter.is_empty() || filter.iter().any(|f| f == what);
+    let pinned = pin_to_one_cpu();
     let ys = Yardstick::build().expect("gcc must be installed to build the C yardstick");
     println!("sstruct RK4 benchmark — Rust vs C yardstick (gcc -O2, libm atan), one run");
+    println!("{pinned}");
     println!(
         "{:>6} {:>8} {:>5} {:>4} | {:>9} {:>9} | {:>9} {:>9} | {:>7} {:>7} | {:>7} {:>7} | C vs Rust",
         "N", "h (s)", "steps", "reps", "Rust min", "Rust med", "C min", "C med", "R/C min",
@@ -88,6 +90,37 @@ fn main() {
     }
     if wanted("table") {
         issue12_table(&ys);
+    }
+}
+
+/// Pins this process, and so every program it starts (the shared yardstick), to the CPU it runs
+/// on, and says which. On a virtual machine one virtual CPU can be slowed by its host while
+/// another is not: a Rust repetition on one and the yardstick's on the other then compare the
+/// CPUs, not the code (seen here: the in-process columns 40 % slower for a whole run, the
+/// separate process not).
+fn pin_to_one_cpu() -> String {
+    #[cfg(target_os = "linux")]
+    {
+        // SAFETY: sched_getcpu has no arguments; the set is a plain bit mask on the stack,
+        // initialised by CPU_ZERO, and sched_setaffinity only reads it.
+        unsafe {
+            let cpu = libc::sched_getcpu();
+            if cpu >= 0 {
+                let mut set: libc::cpu_set_t = std::mem::zeroed();
+                libc::CPU_ZERO(&mut set);
+                libc::CPU_SET(cpu as usize, &mut set);
+                if libc::sched_setaffinity(0, std::mem::size_of::<libc::cpu_set_t>(), &set) == 0 {
+                    return format!(
+                        "every timing on CPU {cpu} (this process and its children pinned)"
+                    );
+                }
+            }
+        }
+        "not pinned to one CPU (sched_setaffinity failed): timings may span CPUs".to_string()
+    }
+    #[cfg(not(target_os = "linux"))]
+    {
+        "not pinned to one CPU (Linux only): timings may span CPUs".to_string()
     }
 }
 
