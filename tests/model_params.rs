@@ -259,13 +259,22 @@ fn absurd_parameters_never_panic() {
 }
 
 /// A node mass matrix that double precision cannot factor (each of m, J, l valid on its own) is
-/// refused with a message naming the parameter to change, never integrated into garbage.
+/// refused, never integrated into garbage, naming the parameter of the dominant term (`m` for
+/// `m/4 ≥ J/l²`, else `J`, or `l` when `l²` underflows) and giving both terms.
 #[test]
 fn a_mass_matrix_lost_to_round_off_is_refused_by_name() {
     for (name, set) in [
         ("J", (|p: &mut Params| p.j = 1e300) as fn(&mut Params)),
         ("l", |p: &mut Params| p.l = 1e-160),
+        // J/l² dominates a vanishing m/4
         ("J", |p: &mut Params| p.m = 1e-300),
+        ("m", |p: &mut Params| p.j = 1e-20),
+        ("m", |p: &mut Params| p.m = 1.7e308),
+        // subnormal pivots: finite and positive, with infinite reciprocals
+        ("m", |p: &mut Params| {
+            p.m = 4e-310;
+            p.j = 1e-312;
+        }),
     ] {
         let mut p = Params::paper_rig();
         set(&mut p);
@@ -273,7 +282,8 @@ fn a_mass_matrix_lost_to_round_off_is_refused_by_name() {
             Err(InitError::Param(e @ ParamError::MassSingular { .. })) => {
                 assert_eq!(e.name(), name, "{e}");
                 assert!(
-                    e.to_string().contains("singular in double precision"),
+                    e.to_string().contains("singular in double precision")
+                        && e.to_string().contains("J/l^2 = "),
                     "{e}"
                 );
             }

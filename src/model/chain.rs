@@ -353,16 +353,17 @@ impl Chain {
         mass_diag[0] = a + b;
         mass_diag[n] = a + b;
         let mass_off = a - b;
-        // positive definite for every m, J > 0 (see NotPositiveDefinite), but it can overflow
-        // or be singular to round-off
+        // positive definite for every m, J > 0 in exact arithmetic (see NotPositiveDefinite),
+        // but in double precision a term can overflow or swamp the other
         let mass_factors =
             MassSolver::new(&mass_diag, mass_off).map_err(|_| ParamError::MassSingular {
-                name: if !b.is_finite() {
-                    "l"
-                } else if !(a + b).is_finite() {
+                // the parameter of the term that overflows or swamps the other
+                name: if b <= a {
                     "m"
-                } else {
+                } else if (p.l * p.l).is_normal() {
                     "J"
+                } else {
+                    "l"
                 },
                 m: p.m,
                 j: p.j,
@@ -667,7 +668,7 @@ impl Chain {
             weight = -w;
             node = q_i;
         }
-        *node = -w + (2.0 * s_cur - s_prev);
+        *node = weight + (2.0 * s_cur - s_prev);
         q[n] = -0.5 * w - s_cur;
         // Ground springs (Eq. 15): k_gnd_l on y_l = p_0, k_gnd_r on theta_1 = (p_1 − p_0)/l.
         let r = self.k_gnd_r * (p[1] - p[0]) * inv_l * inv_l;
@@ -894,6 +895,7 @@ impl Chain {
         regimes: Option<&Regimes>,
         dx: &mut [f64],
     ) {
+        const { assert!(N <= SMALL_N_MAX, "a compiled copy only for small N") };
         let n = if N == 0 { self.n } else { N };
         let lay = Layout { n };
         let (pv, ext) = x.split_at(lay.y_m());

@@ -18,7 +18,7 @@ pub mod outputs;
 pub mod params;
 pub mod simd;
 pub mod statics;
-pub mod tridiag;
+pub(crate) mod tridiag;
 
 pub use chain::{Chain, Energies, Loads};
 pub use joint::JointLaw;

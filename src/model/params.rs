@@ -447,11 +447,13 @@ pub enum ParamError {
         limit: f64,
     },
     /// `m`, `J` and `l` are each valid but the node mass matrix (link k adds
-    /// `[[a+b, a−b], [a−b, a+b]]`, `a = m/4`, `b = J/l²`) has no finite positive pivots in double
-    /// precision: `J/l²` or `m/4 + J/l²` overflows, or `J/l²` dwarfs `m/4` so far that the
-    /// beam's translation (whose mass is `a`) is lost to round-off.
+    /// `[[a+b, a−b], [a−b, a+b]]`, `a = m/4`, `b = J/l²`) has a pivot that is not finite and
+    /// positive in double precision: a term overflows, or one swamps the other so far that the
+    /// mass of a motion (the beam's translation `a`, or its links' rotation `b`) is lost to
+    /// round-off.
     MassSingular {
-        /// The parameter to change: `l` when `J/l²` overflows, `m` when `m/4 + J/l²` does, else `J`.
+        /// The parameter of the dominant term: `m` when `m/4 ≥ J/l²`, else `J`, or `l` when
+        /// `l²` is below the normal range.
         name: &'static str,
         /// Link mass (kg), as given.
         m: f64,
@@ -509,8 +511,9 @@ impl fmt::Display for ParamError {
             ParamError::MassSingular { name, m, j, l } => write!(
                 f,
                 "{name}: m = {m:e} kg, J = {j:e} kg m^2, l = {l:e} m give a node mass matrix \
-                 (m/4 = {:e} kg, J/l^2 = {:e} kg) that is singular in double precision or \
-                 overflows: J/l^2 must be finite and not dwarf m/4",
+                 (m/4 = {:e} kg, J/l^2 = {:e} kg) that is singular in double precision: both \
+                 terms must be finite, above the subnormal range and not so far apart that the \
+                 smaller is lost (a uniform rod has J/l^2 = m/12)",
                 0.25 * m,
                 j / (l * l)
             ),

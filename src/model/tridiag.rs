@@ -23,7 +23,9 @@
 //! solve, and a product has a fraction of a sweep's latency.
 //!
 //! `M_p` is symmetric positive definite and diagonally dominant (`2|e| ≤ d` in the interior),
-//! so every pivot is positive and the elimination is as stable from either end. No allocation;
+//! so in exact arithmetic every pivot is positive and the elimination is as stable from either
+//! end; in floating point a pivot can still overflow or be lost to round-off, and then the
+//! matrix is refused ([`NotPositiveDefinite`]). No allocation;
 //! the same operations in the same order for every caller, so the result is the same bits
 //! whether `N` is known at compile time or not.
 
@@ -42,9 +44,11 @@ pub struct Twisted {
     inv_twist: f64,
 }
 
-/// Why a matrix cannot be factored: a pivot was not finite and positive (the matrix is not
-/// positive definite, or it overflows). The beam's never is for `m, J > 0`: link k adds `[[a+b, a−b], [a−b, a+b]]`,
-/// `a = m/4`, `b = J/l²`, whose eigenvalues `2a` and `2b` are positive.
+/// Why a matrix cannot be factored: a pivot, its reciprocal or a multiplier was not finite, or
+/// a pivot not positive. The beam's matrix is positive definite for `m, J > 0` in exact
+/// arithmetic (link k adds `[[a+b, a−b], [a−b, a+b]]`, `a = m/4`, `b = J/l²`, with eigenvalues
+/// `2a` and `2b`), so in double precision this means an overflow or one term lost against the
+/// other.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NotPositiveDefinite;
 
@@ -54,7 +58,7 @@ impl Twisted {
     pub fn new(diag: &[f64], off: f64) -> Result<Twisted, NotPositiveDefinite> {
         let n = diag.len() - 1;
         assert!(n >= 2, "a twisted factorization needs N >= 2 (3 rows)");
-        debug_assert!(
+        assert!(
             (0..=n).all(|k| diag[k] == diag[n - k]),
             "diagonal not mirrored"
         );
@@ -67,17 +71,19 @@ impl Twisted {
         let mut c_prev = 0.0;
         for &d in &diag[..m] {
             let u = d - off * c_prev;
-            if !(u.is_finite() && u > 0.0) {
+            // a subnormal pivot passes `u > 0` but has an infinite reciprocal
+            let (inv_u, c) = (1.0 / u, off / u);
+            if !(u > 0.0 && inv_u.is_finite() && c.is_finite()) {
                 return Err(NotPositiveDefinite);
             }
             lower.push(c_prev);
-            inv_pivot.push(1.0 / u);
-            c_prev = off / u;
+            inv_pivot.push(inv_u);
+            c_prev = c;
             upper.push(c_prev);
         }
         let lower_at_twist = upper[n - m - 1];
         let gamma = diag[m] - off * (upper[m - 1] + lower_at_twist);
-        if !(gamma.is_finite() && gamma > 0.0) {
+        if !(gamma > 0.0 && (1.0 / gamma).is_finite()) {
             return Err(NotPositiveDefinite);
         }
         Ok(Twisted {
@@ -141,6 +147,8 @@ pub const DENSE_MAX: usize = 8;
 /// twisted factorization above.
 #[derive(Clone, Debug)]
 pub struct MassSolver {
+    /// `N`: the matrix has `N + 1` rows.
+    n: usize,
     twisted: Twisted,
     /// `M_p⁻¹` column by column (`(N + 1)²` entries) for `N ≤ DENSE_MAX`, else empty.
     inverse: Vec<f64>,
@@ -160,7 +168,11 @@ impl MassSolver {
                 inverse.extend_from_slice(&column);
             }
         }
-        Ok(MassSolver { twisted, inverse })
+        Ok(MassSolver {
+            n,
+            twisted,
+            inverse,
+        })
     }
 
     /// Solves `A x = b` in place for `n = N` given by the caller (a constant `n` unrolls);
@@ -168,6 +180,7 @@ impl MassSolver {
     /// is the same bits whether `N` is known at compile time or not.
     #[inline(always)]
     pub fn solve(&self, n: usize, b: &mut [f64]) {
+        assert_eq!(n, self.n, "solving with another N than the matrix's");
         if n > DENSE_MAX {
             return self.twisted.solve(n, b);
         }
