@@ -6,8 +6,9 @@
 //!
 //! The yardstick `benches/c/yardstick.c` is the same O(N) scheme written by hand in C; it is
 //! compiled here with `gcc -O2 -lm`, loaded with `dlopen`, and its trajectories are checked
-//! against Rust's before any time is reported (they must agree to 1e-12 relative; in practice
-//! they are bit-identical). Each timing is repeated; min and median are reported.
+//! against Rust's before any time is reported (they must agree to 1e-12 relative; they agree to
+//! about 1e-14, the rounding of two different mass solves). Each timing is repeated; min and
+//! median are reported.
 //!
 //! - the issue-12 table (`table`): Rust's core, Rust through its C API (`sstruct_step`, as a
 //!   user pays: handle checks, state copy, divergence checks, output-cache invalidation), the
@@ -93,8 +94,8 @@ fn main() {
     }
 }
 
-/// Pins this process, and so every program it starts (the shared yardstick), to the CPU it runs
-/// on, and says which. On a virtual machine one virtual CPU can be slowed by its host while
+/// Pins the bench's only thread, and so every program it starts (the shared yardstick), to the
+/// CPU it runs on, and says which. On a virtual machine one virtual CPU can be slowed by its host while
 /// another is not: a Rust repetition on one and the yardstick's on the other then compare the
 /// CPUs, not the code (seen here: the in-process columns 40 % slower for a whole run, the
 /// separate process not).
@@ -105,7 +106,7 @@ fn pin_to_one_cpu() -> String {
         // initialised by CPU_ZERO, and sched_setaffinity only reads it.
         unsafe {
             let cpu = libc::sched_getcpu();
-            if cpu >= 0 {
+            if cpu >= 0 && (cpu as usize) < 8 * std::mem::size_of::<libc::cpu_set_t>() {
                 let mut set: libc::cpu_set_t = std::mem::zeroed();
                 libc::CPU_ZERO(&mut set);
                 libc::CPU_SET(cpu as usize, &mut set);

@@ -2,9 +2,11 @@
  * yardstick.c — a careful hand-written C implementation of sstruct's O(N) scheme, the
  * benchmark's yardstick (compiled by benches/rk4.rs with `gcc -O2 -lm`, timed in the same run).
  *
- * The SAME scheme as src/model/chain.rs and src/integrate.rs, operation for operation, so that
- * the two trajectories agree to rounding (in practice bit for bit: same IEEE operations in the
- * same order, libm's atan on both sides, no FMA contraction at -O2 on x86-64):
+ * The same scheme as src/model/chain.rs and src/integrate.rs, so that the two trajectories
+ * agree to rounding (about 1e-14 relative): the same model, state and RK4, written the way the
+ * first release was (libm's atan, one Thomas sweep each way), while the Rust core now solves
+ * the mass matrix by an explicit inverse (N <= 8) or a twisted factorization and evaluates its
+ * own atan, which round differently in the last bits:
  *   state x = [p_0..p_N, v_0..v_N, y_m, v_m, E_diss, W_ext]  (node heights, velocities, drop
  *   mass, dissipated energy, external work);
  *   node mass matrix tridiagonal (diag 2(m/4 + J/l^2), ends half, off-diagonal m/4 - J/l^2),

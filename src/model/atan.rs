@@ -43,15 +43,18 @@ const T3P8: f64 = 2.414_213_562_373_095;
 const MID: f64 = 0.66;
 
 /// `2^-27`: below it `atan(x)` rounds to `x` itself (the correction `x z P/Q ≈ −x³/3` is below
-/// a quarter of an ulp of `x`), and the approximation's `x³` would underflow.
+/// a quarter of an ulp of `x`), so the approximation need not run there, where its powers of
+/// `x` (up to `x⁸`) eventually underflow.
 const TINY: f64 = 7.450_580_596_923_828e-9;
 
 /// `atan(u)` of two lanes (rad), branch-free: the argument reduction is a pair of selects.
 ///
 /// A lane with `|u| < TINY` returns `u`: exactly what [`rational`] gives it (proved in
-/// [`rational`]'s note and tested), while [`rational`] runs on `TINY` instead, because its `x³`
-/// would underflow to a subnormal number, which costs a microcode assist of ≈ 100 cycles on
-/// x86-64. `REDUCE = false` is for lanes all known to be `≤ MID`, which need no reduction:
+/// [`rational`]'s note and tested), while [`rational`] runs on `TINY` instead, because for a
+/// small enough `x` (`|x| < 1e-38`) its powers (`z⁴ = x⁸`) underflow to subnormal numbers,
+/// and each costs a microcode assist of ≈ 100 cycles on x86-64. A beam's far end holds such
+/// arguments while a wave has not yet reached it (issue 12: ≈ 1.6× at N = 600).
+/// `REDUCE = false` is for lanes all known to be `≤ MID`, which need no reduction:
 /// [`rational`] then skips a division by 1 (exact), so the result is the same bits.
 #[inline(always)]
 fn lanes2<const REDUCE: bool>(u: F64x2) -> F64x2 {

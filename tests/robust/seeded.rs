@@ -12,10 +12,12 @@ pub const DEFAULT_SEED: u64 = 0x557c_0b07;
 
 /// The seed in use: `ROBUST_FUZZ_SEED` or [`DEFAULT_SEED`].
 pub fn seed() -> u64 {
-    std::env::var("ROBUST_FUZZ_SEED")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(DEFAULT_SEED)
+    match std::env::var("ROBUST_FUZZ_SEED") {
+        Ok(s) => s
+            .parse()
+            .unwrap_or_else(|_| panic!("ROBUST_FUZZ_SEED={s:?} is not a decimal u64")),
+        Err(_) => DEFAULT_SEED,
+    }
 }
 
 /// A runner for `config` drawing from ChaCha seeded with [`seed`].
