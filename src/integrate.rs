@@ -20,30 +20,19 @@ pub trait OdeSystem {
     fn derivative(&self, x: &[f64], dx: &mut [f64]);
 }
 
-/// The beam under held loads, as an [`OdeSystem`].
-pub struct LoadedChain<'a> {
+/// The beam under held loads, as an [`OdeSystem`] (and a [`SwitchedSystem`]) for a beam of `N`
+/// links known at compile time: the state's length is then a constant too, so the RK4 stage
+/// loops unroll. `N = 0` ([`LoadedChain`]) takes any number of links and dispatches each
+/// evaluation at run time to the copy compiled for the beam's `N` (see [`Chain::derivative`]).
+pub struct SizedChain<'a, const N: usize> {
     /// The beam's operators.
     pub chain: &'a Chain,
     /// Loads held over the step.
     pub loads: Loads,
 }
 
-impl OdeSystem for LoadedChain<'_> {
-    fn dim(&self) -> usize {
-        self.chain.layout().dim()
-    }
-    #[inline]
-    fn derivative(&self, x: &[f64], dx: &mut [f64]) {
-        self.chain.derivative(x, self.loads, dx)
-    }
-}
-
-/// [`LoadedChain`] with the number of links `N` known at compile time (`N = 0`: any number):
-/// the state's length is then a constant too, so the RK4 stage loops unroll as well.
-struct SizedChain<'a, const N: usize> {
-    chain: &'a Chain,
-    loads: Loads,
-}
+/// The beam under held loads, any number of links.
+pub type LoadedChain<'a> = SizedChain<'a, 0>;
 
 impl<const N: usize> OdeSystem for SizedChain<'_, N> {
     #[inline]
@@ -53,7 +42,11 @@ impl<const N: usize> OdeSystem for SizedChain<'_, N> {
     }
     #[inline]
     fn derivative(&self, x: &[f64], dx: &mut [f64]) {
-        self.chain.derivative_for::<N>(x, self.loads, dx)
+        if N == 0 {
+            self.chain.derivative(x, self.loads, dx)
+        } else {
+            self.chain.derivative_for::<N>(x, self.loads, dx)
+        }
     }
 }
 
@@ -77,27 +70,6 @@ pub trait SwitchedSystem {
     fn derivative_in(&self, x: &[f64], mode: &Self::Mode, dx: &mut [f64]);
 }
 
-impl SwitchedSystem for LoadedChain<'_> {
-    type Mode = Regimes;
-    fn dim(&self) -> usize {
-        self.chain.layout().dim()
-    }
-    fn guard_count(&self) -> usize {
-        self.chain.guard_count()
-    }
-    fn mode_at(&self, x: &[f64], mode: &mut Regimes) {
-        self.chain.regimes_at(x, mode)
-    }
-    #[inline]
-    fn guards(&self, x: &[f64], mode: &Regimes, g: &mut [f64]) {
-        self.chain.guards(x, mode, g)
-    }
-    #[inline]
-    fn derivative_in(&self, x: &[f64], mode: &Regimes, dx: &mut [f64]) {
-        self.chain.derivative_in(x, self.loads, mode, dx)
-    }
-}
-
 impl<const N: usize> SwitchedSystem for SizedChain<'_, N> {
     type Mode = Regimes;
     #[inline]
@@ -116,7 +88,11 @@ impl<const N: usize> SwitchedSystem for SizedChain<'_, N> {
     }
     #[inline]
     fn derivative_in(&self, x: &[f64], mode: &Regimes, dx: &mut [f64]) {
-        self.chain.derivative_in_for::<N>(x, self.loads, mode, dx)
+        if N == 0 {
+            self.chain.derivative_in(x, self.loads, mode, dx)
+        } else {
+            self.chain.derivative_in_for::<N>(x, self.loads, mode, dx)
+        }
     }
 }
 
