@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 
 from .cases import Design, StaticCase, positive
-from .fmu import FmuBlob, links, loaded, start_values
+from .fmu import FmuBlob, links, loaded, release, start_values
 
 #: Joint stiffness of the rigid link (N m/rad): see the module's docstring.
 K_RIGID = 1e7
@@ -113,11 +113,7 @@ def probe_h_stable(blob: FmuBlob, design: Design) -> float:
     except FMICallException:
         raise ValueError(f"the FMU refused design {design.name!r}: " + "; ".join(m for _, m in messages)) from None
     finally:
-        try:
-            slave.terminate()
-        except FMICallException:
-            pass
-        slave.fmi2FreeInstance(slave.component)
+        release(slave)
 
 
 #: h_int is at most h_stable / STABILITY_MARGIN: at the limit itself RK4 keeps the stiffest mode

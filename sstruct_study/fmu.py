@@ -208,11 +208,19 @@ def run_case(blob: FmuBlob, case: Case) -> CaseResult:
             ok, reason = False, "non-finite outputs"
         return CaseResult(case, ok, reason, F_c_max, theta_max, alpha_max, t, h_stable, drift, trace)
     finally:
-        try:
-            slave.terminate()
-        except FMICallException:
-            pass
-        slave.fmi2FreeInstance(slave.component)
+        release(slave)
+
+
+def release(slave) -> None:
+    """Terminates ``slave`` (refused in a state that does not allow it, e.g. after an error:
+    ignored) and frees its instance."""
+    from fmpy.fmi1 import FMICallException
+
+    try:
+        slave.terminate()
+    except FMICallException:
+        pass
+    slave.fmi2FreeInstance(slave.component)
 
 
 def _record(trace, t, values, names):
@@ -243,8 +251,4 @@ def run_static(blob: FmuBlob, case: StaticCase) -> StaticResult:
     except FMICallException:
         return StaticResult(case, False, _fmu_reason(messages, "static initialisation refused"), math.nan, math.nan)
     finally:
-        try:
-            slave.terminate()
-        except FMICallException:
-            pass
-        slave.fmi2FreeInstance(slave.component)
+        release(slave)
