@@ -19,6 +19,7 @@
 
 use sstruct::integrate::{LoadedChain, Rk4};
 use sstruct::model::chain::Chain;
+use sstruct::model::stability::rk4_stability_limit;
 use sstruct::model::statics;
 use sstruct::{Loads, Params, Simulation};
 
@@ -131,7 +132,7 @@ fn bench_steps(ys: &Yardstick, n: usize) {
     let chain = Chain::new(&p).unwrap();
     // the default h_int is beyond the stability limit for large N (the default preloads grow as
     // d², and with them the stiff zone's stiffness); stay well inside it
-    let h = 1e-5f64.min(0.5 * chain.rk4_stability_limit());
+    let h = 1e-5f64.min(0.5 * rk4_stability_limit(&chain));
     p.h_int = h;
     let lay = chain.layout();
     let mut x0 = vec![0.0; lay.dim()];

@@ -21,7 +21,7 @@ fn main() {
     }
     println!(
         "RK4 stability limit {:.4e} s (h_int = {:e} s)",
-        sim.chain().rk4_stability_limit(),
+        sstruct::model::stability::rk4_stability_limit(sim.chain()),
         params.h_int
     );
     // sample every integration step (1e-5 s) so that the events are resolved to a step

@@ -324,7 +324,7 @@ impl Instance {
             return Ok(h);
         }
         let chain = Chain::new(&self.params).map_err(AccessError::Invalid)?;
-        let h = chain.rk4_stability_limit();
+        let h = crate::model::stability::rk4_stability_limit(&chain);
         self.cache.borrow_mut().h_stable = Some(h);
         Ok(h)
     }

@@ -4,6 +4,7 @@
 use sstruct::model::chain::{Chain, Switch};
 use sstruct::model::outputs::SMALL_ANGLE_VALIDITY;
 use sstruct::model::params::step_below;
+use sstruct::model::stability::rk4_stability_limit;
 use sstruct::model::statics::{bending_moment, closed_form};
 use sstruct::{Loads, Params, Simulation};
 
@@ -227,7 +228,7 @@ fn a_rigid_link_approaches_the_bound() {
         p.m0 = vec![1e4; 5];
         p.k_gnd_l = 1e9;
         p.k_gnd_r = 1e8;
-        let limit = Chain::new(&p).unwrap().rk4_stability_limit();
+        let limit = rk4_stability_limit(&Chain::new(&p).unwrap());
         p.h_int = step_below(limit);
         let b = bound(&p);
         let mut sim = Simulation::new(p.clone(), Loads::default(), 0.0).unwrap();
@@ -364,12 +365,10 @@ fn the_small_angle_error_at_the_validity_bound_is_a_few_percent() {
 fn stops_and_contact_keep_the_default_step_stable_and_off_changes_nothing() {
     // the default h_int stays within the RK4 limit with a stop on every joint and any
     // Table A.3 region; without stops the limit is the old one, bit for bit
-    let base = Chain::new(&Params::defaults(6))
-        .unwrap()
-        .rk4_stability_limit();
+    let base = rk4_stability_limit(&Chain::new(&Params::defaults(6)).unwrap());
     let mut p = with_contact(CHEST, 1.0);
     p.alpha_stop = vec![0.1; 5];
-    let limit = Chain::new(&p).unwrap().rk4_stability_limit();
+    let limit = rk4_stability_limit(&Chain::new(&p).unwrap());
     println!("RK4 limit: {base:e} s without, {limit:e} s with stops and contact");
     assert!(limit >= 1e-5 && limit <= base);
     let p = Params {
@@ -377,7 +376,7 @@ fn stops_and_contact_keep_the_default_step_stable_and_off_changes_nothing() {
         ..Params::defaults(6)
     };
     assert_eq!(
-        Chain::new(&p).unwrap().rk4_stability_limit().to_bits(),
+        rk4_stability_limit(&Chain::new(&p).unwrap()).to_bits(),
         base.to_bits()
     );
 }

@@ -8,6 +8,7 @@ use sstruct::integrate::InitError;
 use sstruct::integrate::{substeps, LoadedChain, Rk4, StepError};
 use sstruct::model::chain::Chain;
 use sstruct::model::params::ParamError;
+use sstruct::model::stability::rk4_stability_limit;
 use sstruct::model::statics;
 use sstruct::{Loads, Params, Simulation};
 
@@ -41,7 +42,7 @@ fn run_smooth(h_int: f64, t_end: f64) -> Vec<f64> {
 fn rk4_is_fourth_order_on_a_smooth_case() {
     let t_end = 0.05;
     let h = 1e-5;
-    let omega_max = 2.8 / Chain::new(&smooth_params(h)).unwrap().rk4_stability_limit();
+    let omega_max = 2.8 / rk4_stability_limit(&Chain::new(&smooth_params(h)).unwrap());
     assert!(
         h * omega_max <= 0.15,
         "h ω = {} is not small",
@@ -121,14 +122,14 @@ fn linear_beam(k: f64) -> Params {
     p
 }
 
-/// `h_int` beyond `Chain::rk4_stability_limit` is refused with `ParamError::StepTooLarge`; the
+/// `h_int` beyond `stability::rk4_stability_limit` is refused with `ParamError::StepTooLarge`; the
 /// limit is real: at 0.9× a linear beam released off equilibrium stays near it for 0.05 s (thousands of periods of its
 /// fastest mode), at 1.5× it diverges (|R(h λ)| ≈ 9 per step) and `advance_to` returns
 /// `StepError::Diverged` with the state rolled back and finite.
 #[test]
 fn the_rk4_stability_limit_is_enforced_and_real() {
     for p in [Params::paper_rig(), linear_beam(9.1875), linear_beam(2e4)] {
-        let limit = Chain::new(&p).unwrap().rk4_stability_limit();
+        let limit = rk4_stability_limit(&Chain::new(&p).unwrap());
         let refused = Simulation::new(
             Params {
                 h_int: 1.01 * limit,
@@ -156,7 +157,7 @@ fn the_rk4_stability_limit_is_enforced_and_real() {
     }
     for k in [9.1875, 2e4] {
         let p = linear_beam(k);
-        let limit = Chain::new(&p).unwrap().rk4_stability_limit();
+        let limit = rk4_stability_limit(&Chain::new(&p).unwrap());
         // bounded at 0.9×: the distance of the node heights from the static equilibrium stays
         // within twice its start value (a stable, damped, linear system decays towards it, up
         // to the physical overshoot of its modes' superposition in the max-norm; unstable, it
@@ -228,8 +229,8 @@ fn rk4_step_keeps_the_state_when_the_result_is_not_finite() {
 #[test]
 fn the_stability_limit_is_safe_and_tight_against_the_dense_eigenvalues() {
     use nalgebra::DMatrix;
-    use sstruct::model::chain::rk4_boundary_radius;
     use sstruct::model::dense::DenseModel;
+    use sstruct::model::stability::rk4_boundary_radius;
     let mut cases = vec![
         Params::defaults(6),
         Params::defaults(2),
@@ -267,7 +268,7 @@ fn the_stability_limit_is_safe_and_tight_against_the_dense_eigenvalues() {
             .iter()
             .map(|l| rk4_boundary_radius(l.im.abs().atan2(l.re)) / l.norm())
             .fold(f64::INFINITY, f64::min);
-        let limit = Chain::new(&p).unwrap().rk4_stability_limit();
+        let limit = rk4_stability_limit(&Chain::new(&p).unwrap());
         let ratio = limit / exact;
         assert!(
             (0.9..=1.0 + 1e-9).contains(&ratio),
@@ -304,7 +305,7 @@ fn runs_are_bit_stable() {
 /// gives the same limit as the scan that bisected every angle (its code before the cache).
 #[test]
 fn the_cached_rk4_radii_are_the_bisected_ones() {
-    use sstruct::model::chain::{
+    use sstruct::model::stability::{
         rk4_boundary_radius, rk4_limit_bounded, rk4_scan_radii, scan_angle, ScanRadii, SCAN_ANGLES,
     };
     use std::f64::consts::{FRAC_PI_2, PI};

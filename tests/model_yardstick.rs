@@ -7,6 +7,7 @@ mod yardstick;
 
 use sstruct::integrate::{LoadedChain, Rk4};
 use sstruct::model::chain::Chain;
+use sstruct::model::stability::rk4_stability_limit;
 use sstruct::{Loads, Params, Simulation};
 
 fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
@@ -42,7 +43,7 @@ fn rust_and_c_trajectories_agree() {
     // 60 links, constant 1 N tip load from the straight beam, 2000 steps
     let p = Params::defaults(60);
     let chain = Chain::new(&p).unwrap();
-    let h = 0.5 * chain.rk4_stability_limit();
+    let h = 0.5 * rk4_stability_limit(&chain);
     let loads = Loads::tip(1.0, 0.0);
     let sys = LoadedChain {
         chain: &chain,

@@ -4,7 +4,7 @@
 //! stability limit of the stiffest mode is *refused* at initialisation, not warned about — a
 //! run past the limit is garbage from the first substep, and a warning is easy to miss. The
 //! limit is the calculated parameter `h_stable`, computed from the largest joint stiffness
-//! `2 M0 f/pi + k` at `alpha = 0` and the smallest inertia (`Chain::rk4_stability_limit`).
+//! `2 M0 f/pi + k` at `alpha = 0` and the smallest inertia (`model::stability::rk4_stability_limit`).
 //! A state that blows up anyway (a huge input) gives `fmi2Discard` with the last good time,
 //! and the outputs stay finite.
 

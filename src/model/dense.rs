@@ -8,7 +8,7 @@
 //! `(AB)ᵀ mu g` sits inside the bracket of Eq. 13; the 4th row of `D` is `[0 1 1 … 1]` in `q`
 //! (the paper multiplies it by `B` again); `T_ext = (k_gnd_l y_l, k_gnd_r theta_1, T_r, M_r)`.
 
-use super::chain::Loads;
+use super::loads::Loads;
 use super::params::Params;
 use nalgebra::{DMatrix, DVector};
 

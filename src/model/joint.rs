@@ -10,8 +10,11 @@
 //! The paper prints `M0^2/pi`, which has the wrong units; its rule for `f` and its statement that
 //! `M0` is the preload torque both require `2 M0 / pi`: for `|f alpha| >> 1` the law tends to
 //! `±M0 + k alpha`, the split elastic field of Fig. 3i.
+//!
+//! [`JointLaw`] is one joint's law; [`Joints`] holds every joint's coefficients and evaluates the
+//! same law for a block of joints at once, its arctangents in SIMD lanes ([`atan_lanes`]).
 
-use super::atan::atan;
+use super::atan::{atan, atan_lanes};
 use std::f64::consts::{FRAC_2_PI, PI};
 
 /// One preloaded joint: `M0` in N m, `k` in N m/rad, `f` in 1/rad.
@@ -89,6 +92,89 @@ impl JointLaw {
             alpha = next;
         }
         alpha
+    }
+}
+
+/// Every joint's coefficients, joint 1 (at the clamp) first, and the law of Eq. 1 evaluated for
+/// a block of joints at a time: eight (or six) arctangents as SIMD pairs whose divisions overlap,
+/// and a block of joints at tiny angles costs almost nothing ([`atan_lanes`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joints {
+    /// `2 M0_i / pi` (N m), per joint: the atan's gain.
+    atan_gain: Vec<f64>,
+    /// `f_i` (1/rad), per joint.
+    f: Vec<f64>,
+    /// `k_i` (N m/rad), per joint.
+    k: Vec<f64>,
+}
+
+impl Joints {
+    /// The joints of preloads `m0` (N m), factors `f` (1/rad) and stiffnesses `k` (N m/rad).
+    pub fn new(m0: &[f64], f: &[f64], k: &[f64]) -> Joints {
+        Joints {
+            atan_gain: m0.iter().map(|m0| FRAC_2_PI * m0).collect(),
+            f: f.to_vec(),
+            k: k.to_vec(),
+        }
+    }
+
+    /// Law of joint `i` (0-based, joint 1 of the paper at `i = 0`).
+    pub fn law(&self, i: usize) -> JointLaw {
+        JointLaw {
+            m0: self.atan_gain[i] / FRAC_2_PI,
+            k: self.k[i],
+            f: self.f[i],
+        }
+    }
+
+    /// Eq. 1 for the `L` joints `i … i + L − 1` (1-based, `i + L ≤ N`) of a beam of node heights
+    /// `p` (m) and `inv_l = 1/l` (1/m): `q[j] ← (M_j(alpha_j) + q[j])/l` with `q[j]` holding
+    /// `c0 alpha_dot_j` (N m), `alpha_j = (p_{j+1} − 2 p_j + p_{j−1})/l` (Eq. 7). Fixed-size
+    /// windows of `p`, `q` and the coefficients, so the lanes need no bounds checks.
+    #[inline(always)]
+    pub fn laws<const L: usize>(&self, i: usize, p: &[f64], inv_l: f64, q: &mut [f64]) {
+        let p = &p[i - 1..i + L + 1];
+        let q = &mut q[i..i + L];
+        let (gain, f, k) = (
+            &self.atan_gain[i - 1..i - 1 + L],
+            &self.f[i - 1..i - 1 + L],
+            &self.k[i - 1..i - 1 + L],
+        );
+        let (mut alpha, mut u) = ([0.0; L], [0.0; L]);
+        for j in 0..L {
+            alpha[j] = (p[j + 2] - 2.0 * p[j + 1] + p[j]) * inv_l;
+            u[j] = f[j] * alpha[j];
+        }
+        let t = atan_lanes(u);
+        for j in 0..L {
+            q[j] = (gain[j] * t[j] + k[j] * alpha[j] + q[j]) * inv_l;
+        }
+    }
+
+    /// [`Joints::laws`] for the last joints `i … N − 1` (1-based, fewer than `L` of them) of a
+    /// beam of `n = N` links, in `L` lanes of which the first `N − i` are used.
+    #[inline(always)]
+    pub fn laws_partial<const L: usize>(
+        &self,
+        i: usize,
+        n: usize,
+        p: &[f64],
+        inv_l: f64,
+        q: &mut [f64],
+    ) {
+        let (gain, f, k) = (&self.atan_gain[..n - 1], &self.f[..n - 1], &self.k[..n - 1]);
+        let lanes = n - i;
+        let (mut alpha, mut u) = ([0.0; L], [0.0; L]);
+        for j in 0..lanes {
+            let ij = i + j;
+            alpha[j] = (p[ij + 1] - 2.0 * p[ij] + p[ij - 1]) * inv_l;
+            u[j] = f[ij - 1] * alpha[j];
+        }
+        let t = atan_lanes(u);
+        for j in 0..lanes {
+            let ij = i + j;
+            q[ij] = (gain[ij - 1] * t[j] + k[ij - 1] * alpha[j] + q[ij]) * inv_l;
+        }
     }
 }
 

@@ -1,7 +1,9 @@
 //! Post-processing: everything a user reads off one state (Section 3.1 kinematics, Section 3.2
 //! error analysis, energies). Computed in O(N), never on the integration hot path.
 
-use super::chain::{Chain, Energies, Loads};
+use super::chain::Chain;
+use super::energy::Energies;
+use super::loads::Loads;
 
 /// Largest link angle `|theta_k|` (rad) up to which the model's small-angle kinematics are
 /// trusted (issue 11). The Fig. 8 error `eps_rel` (Section 3.2) there, measured

@@ -105,28 +105,8 @@ pub struct Params {
 }
 
 impl Params {
-    /// MODEL.md's defaults for `n` links: Table 1 for `n = 6`; otherwise every joint yields at the
-    /// same tip load `T* = 2.977 N`: `M0_i = T* d_i + m g d_i²/(2 l)`, `d_i = (n − i) l`.
-    /// `h_int` is the paper's 1e-5 s wherever RK4 is stable with it; the rule's preloads grow as
-    /// `d_i²`, so beyond about 96 links 1e-5 s exceeds the stability limit of the stiffest mode,
-    /// and the default is then the largest 1-2-5 step below that limit (MODEL.md keeps 1e-5 s for
-    /// every `N`, which would make the defaults refuse to run).
-    /// `n` is not checked here; [`Params::validate`] does.
-    pub fn defaults(n: usize) -> Params {
-        let mut p = Params::defaults_unchecked_step(n);
-        // the stability analysis costs milliseconds, and every fmi2Instantiate, fmi2Reset and
-        // fmi2DeSerializeFMUstate builds the defaults: skip it where 1e-5 s is known stable
-        if n <= PAPER_STEP_STABLE_UP_TO {
-            return p;
-        }
-        if let Ok(chain) = super::chain::Chain::new(&p) {
-            let limit = chain.rk4_stability_limit();
-            if p.h_int > limit {
-                p.h_int = step_below(limit);
-            }
-        }
-        p
-    }
+    // `Params::defaults(n)`, which chooses `h_int` by the stability analysis of the assembled
+    // beam, lives in `super::stability`, the room above the chain: this module knows no chain.
 
     /// MODEL.md's defaults for `n` links with the default substep `h_int` (s) already known
     /// (recorded when the FMU was packaged, `description::Stamp`): no stability analysis.
@@ -533,37 +513,6 @@ mod tests {
             let p = Params::defaults(n);
             p.validate().unwrap();
             assert_eq!(p.m0.len(), n - 1);
-        }
-    }
-
-    #[test]
-    fn default_step_is_the_papers_where_stable_and_stable_everywhere() {
-        assert_eq!(Params::defaults(6).h_int, 1e-5);
-        assert_eq!(Params::defaults(50).h_int, 1e-5);
-        for n in [100, 600, 3000] {
-            let p = Params::defaults(n);
-            let limit = super::super::chain::Chain::new(&p)
-                .unwrap()
-                .rk4_stability_limit();
-            assert!(
-                p.h_int <= limit && p.h_int > 0.4 * limit,
-                "N = {n}: {} vs {limit}",
-                p.h_int
-            );
-        }
-        assert_eq!(step_below(1.56e-6), 1e-6);
-        assert_eq!(step_below(2.5e-6), 2e-6);
-        assert_eq!(step_below(7e-6), 5e-6);
-    }
-
-    #[test]
-    fn the_papers_step_is_stable_for_every_size_where_the_analysis_is_skipped() {
-        for n in 2..=PAPER_STEP_STABLE_UP_TO {
-            let p = Params::defaults(n);
-            let limit = super::super::chain::Chain::new(&p)
-                .unwrap()
-                .rk4_stability_limit();
-            assert!(p.h_int == 1e-5 && 1e-5 <= limit, "N = {n}: limit {limit}");
         }
     }
 

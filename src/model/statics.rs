@@ -22,7 +22,8 @@
 //! `Mb_i = T_r (N−i) l + m g l (N−i)²/2 + M_r`, and `y_l = −(N m g + T_r)/k_gnd_l`,
 //! `theta_1 = −(T_r N l + m g l N²/2 + M_r)/k_gnd_r`.
 
-use super::chain::{Chain, Loads};
+use super::chain::Chain;
+use super::loads::Loads;
 use super::params::Params;
 use std::fmt;
 

@@ -387,7 +387,10 @@ fn check_binary_with(
 pub fn default_step(n: usize) -> Option<(f64, f64)> {
     let p = Params::defaults(n);
     let chain = crate::model::chain::Chain::new(&p).ok()?;
-    Some((chain.rk4_stability_limit(), p.h_int))
+    Some((
+        crate::model::stability::rk4_stability_limit(&chain),
+        p.h_int,
+    ))
 }
 
 /// Contents of `resources/sstruct.cfg` for the FMU stamped `stamp`: `links = N`, then the GUID,

@@ -5,398 +5,22 @@
 //! last one lands exactly on the end point; inputs are held over the interval. Substep times are
 //! `t0 + k h`, never accumulated, and the end time is set to the requested end exactly.
 
-use crate::model::chain::{Chain, Layout, Loads, Regimes};
+pub mod events;
+pub mod rk4;
+
+pub use crate::model::rhs::{LoadedChain, OdeSystem, SizedChain, StepObserver, SwitchedSystem};
+pub use events::{EventRk4, MAX_EVENTS_PER_SUBSTEP, MAX_EVENT_ITERATIONS};
+pub use rk4::Rk4;
+
+use crate::model::chain::{Chain, Regimes};
+use crate::model::loads::Loads;
+use crate::model::maxima;
 use crate::model::outputs::Outputs;
 use crate::model::params::{ParamError, Params};
+use crate::model::stability::rk4_stability_limit;
 use crate::model::statics::{self, StaticsError};
 use std::f64::consts::FRAC_PI_2;
 use std::fmt;
-
-/// A first-order system `ẋ = F(x)` for the integrator.
-pub trait OdeSystem {
-    /// Length of the state vector.
-    fn dim(&self) -> usize;
-    /// Writes `F(x)` into `dx`.
-    fn derivative(&self, x: &[f64], dx: &mut [f64]);
-}
-
-/// The beam under held loads, as an [`OdeSystem`] (and a [`SwitchedSystem`]) for a beam of `N`
-/// links known at compile time: the state's length is then a constant too, so the RK4 stage
-/// loops unroll. `N = 0` ([`LoadedChain`]) takes any number of links and dispatches each
-/// evaluation at run time to the copy compiled for the beam's `N` (see [`Chain::derivative`]).
-pub struct SizedChain<'a, const N: usize> {
-    /// The beam's operators.
-    pub chain: &'a Chain,
-    /// Loads held over the step.
-    pub loads: Loads,
-}
-
-/// The beam under held loads, any number of links.
-pub type LoadedChain<'a> = SizedChain<'a, 0>;
-
-impl<const N: usize> OdeSystem for SizedChain<'_, N> {
-    #[inline]
-    fn dim(&self) -> usize {
-        let n = if N == 0 { self.chain.links() } else { N };
-        Layout { n }.dim()
-    }
-    #[inline]
-    fn derivative(&self, x: &[f64], dx: &mut [f64]) {
-        if N == 0 {
-            self.chain.derivative(x, self.loads, dx)
-        } else {
-            self.chain.derivative_for::<N>(x, self.loads, dx)
-        }
-    }
-}
-
-/// A piecewise-smooth system `ẋ = F_m(x)`: in each discrete mode `m` the right-hand side is
-/// smooth (each piece continued smoothly past its bounds), and the mode holds while every guard
-/// `g_i(x; m) ≥ 0`. A guard turning negative is a switch, after which [`SwitchedSystem::mode_at`]
-/// (the law's own sign tests) gives the new mode. The guards must be exactly the inequalities of
-/// those sign tests, so that `mode_at` never returns a mode whose guards are negative.
-pub trait SwitchedSystem {
-    /// The discrete mode (which piece of each piecewise law applies).
-    type Mode: Clone + PartialEq + fmt::Debug;
-    /// Length of the state vector.
-    fn dim(&self) -> usize;
-    /// Number of guards.
-    fn guard_count(&self) -> usize;
-    /// The mode the laws give at `x`, into `mode`.
-    fn mode_at(&self, x: &[f64], mode: &mut Self::Mode);
-    /// The guards of `mode` at `x`, into `g` (`guard_count` values).
-    fn guards(&self, x: &[f64], mode: &Self::Mode, g: &mut [f64]);
-    /// `F_mode(x)` into `dx`, with `mode` frozen (no sign test).
-    fn derivative_in(&self, x: &[f64], mode: &Self::Mode, dx: &mut [f64]);
-}
-
-impl<const N: usize> SwitchedSystem for SizedChain<'_, N> {
-    type Mode = Regimes;
-    #[inline]
-    fn dim(&self) -> usize {
-        OdeSystem::dim(self)
-    }
-    fn guard_count(&self) -> usize {
-        self.chain.guard_count()
-    }
-    fn mode_at(&self, x: &[f64], mode: &mut Regimes) {
-        self.chain.regimes_at(x, mode)
-    }
-    #[inline]
-    fn guards(&self, x: &[f64], mode: &Regimes, g: &mut [f64]) {
-        self.chain.guards(x, mode, g)
-    }
-    #[inline]
-    fn derivative_in(&self, x: &[f64], mode: &Regimes, dx: &mut [f64]) {
-        if N == 0 {
-            self.chain.derivative_in(x, self.loads, mode, dx)
-        } else {
-            self.chain.derivative_in_for::<N>(x, self.loads, mode, dx)
-        }
-    }
-}
-
-/// A [`SwitchedSystem`] frozen in one mode: a smooth [`OdeSystem`] for RK4.
-struct InMode<'a, S: SwitchedSystem> {
-    sys: &'a S,
-    mode: &'a S::Mode,
-}
-
-impl<S: SwitchedSystem> OdeSystem for InMode<'_, S> {
-    fn dim(&self) -> usize {
-        self.sys.dim()
-    }
-    #[inline]
-    fn derivative(&self, x: &[f64], dx: &mut [f64]) {
-        self.sys.derivative_in(x, self.mode, dx)
-    }
-}
-
-/// Most switches located within one substep; past it, a switch is integrated across (the plain
-/// scheme's first-order behaviour) instead of looping on a chattering law.
-pub const MAX_EVENTS_PER_SUBSTEP: u32 = 8;
-/// Most root-finding iterations per located switch (Illinois converges in about 6–10).
-pub const MAX_EVENT_ITERATIONS: u32 = 60;
-
-/// RK4 with located switches for a [`SwitchedSystem`] (`locate_events`): within a substep the
-/// mode is frozen; if a guard is negative at the end, the switch time `tau*` is the root of
-/// `tau ↦ g(RK4(x, tau))` (each evaluation one RK4 step from the substep's start, Illinois'
-/// regula falsi), bracketed to a few ulps of the time; the state steps to the bracket's far side,
-/// where the guard has turned, the mode becomes that of the laws there, and the substep goes on
-/// to its end. RK4 then never integrates across a kink or a jump, and the scheme keeps its
-/// fourth order. Workspace allocated once.
-#[derive(Clone, Debug)]
-pub struct EventRk4 {
-    /// State at the start of the current piece.
-    x0: Vec<f64>,
-    /// Trial state (RK4 from `x0`).
-    trial: Vec<f64>,
-    /// Trial state at the bracket's far side.
-    far: Vec<f64>,
-    /// Guards at the start of the piece, at the bracket's near side, at the trial.
-    g0: Vec<f64>,
-    g_near: Vec<f64>,
-    g_trial: Vec<f64>,
-    /// Switches located so far (a statistic).
-    located: u64,
-}
-
-impl EventRk4 {
-    /// Workspace for states of length `dim` and `guards` guards.
-    pub fn new(dim: usize, guards: usize) -> EventRk4 {
-        EventRk4 {
-            x0: vec![0.0; dim],
-            trial: vec![0.0; dim],
-            far: vec![0.0; dim],
-            g0: vec![0.0; guards],
-            g_near: vec![0.0; guards],
-            g_trial: vec![0.0; guards],
-            located: 0,
-        }
-    }
-
-    /// Number of switches located since the workspace was made.
-    pub fn located(&self) -> u64 {
-        self.located
-    }
-
-    /// One substep of size `h` (s) from time `t` (s) of `sys` in `mode` (updated at each switch).
-    /// As [`Rk4::step`]: `x` is replaced only if every state met on the way is finite, else it is
-    /// left as it was and `false` is returned.
-    pub fn step<S: SwitchedSystem>(
-        &mut self,
-        rk4: &mut Rk4,
-        sys: &S,
-        mode: &mut S::Mode,
-        x: &mut Vec<f64>,
-        t: f64,
-        h: f64,
-    ) -> bool {
-        let ng = self.g0.len();
-        // the time resolution: a few ulps of the clock, and never below that of the substep
-        let tol = 4.0 * f64::EPSILON * (t.abs() + h);
-        // the common case first, in place: no guard turns over the whole substep
-        if !rk4.step(&InMode { sys, mode }, x, h) {
-            return false;
-        }
-        sys.guards(x, mode, &mut self.g_trial);
-        if self.g_trial.iter().all(|&g| g >= 0.0) {
-            return true;
-        }
-        // a switch: start over from the substep's start, which the step kept
-        self.trial.copy_from_slice(x);
-        self.x0.copy_from_slice(rk4.previous());
-        let mut left = h;
-        let mut events = 0;
-        loop {
-            // here `trial` is RK4 from `x0` over `left`, and some guard is negative there
-            sys.guards(&self.x0, mode, &mut self.g0);
-            let (tau, ok) = self.locate(rk4, sys, mode, left, tol, ng);
-            if !ok {
-                return false;
-            }
-            // continue from the far side of the switch, in the laws' mode there
-            std::mem::swap(&mut self.x0, &mut self.far);
-            sys.mode_at(&self.x0, mode);
-            self.located += 1;
-            events += 1;
-            left -= tau;
-            if left <= 0.0 {
-                x.copy_from_slice(&self.x0);
-                return true;
-            }
-            self.trial.copy_from_slice(&self.x0);
-            if !rk4.step(&InMode { sys, mode }, &mut self.trial, left) {
-                return false;
-            }
-            sys.guards(&self.trial, mode, &mut self.g_trial);
-            let crossed = self.g_trial.iter().any(|&g| g < 0.0);
-            if !crossed || events == MAX_EVENTS_PER_SUBSTEP {
-                if crossed {
-                    sys.mode_at(&self.trial, mode);
-                }
-                std::mem::swap(x, &mut self.trial);
-                return true;
-            }
-        }
-    }
-
-    /// Brackets the first switch in `(0, span]` from `x0` (guards `g0` ≥ 0 there, some guard of
-    /// `g_trial` < 0 at `span`) by Illinois' regula falsi on the guard that turned, switching to
-    /// another guard whenever that one is found to turn first. Leaves the state at the far side
-    /// in `far` and returns its `tau` (s), and whether every trial state was finite.
-    fn locate<S: SwitchedSystem>(
-        &mut self,
-        rk4: &mut Rk4,
-        sys: &S,
-        mode: &S::Mode,
-        span: f64,
-        tol: f64,
-        ng: usize,
-    ) -> (f64, bool) {
-        self.g_near.copy_from_slice(&self.g0);
-        std::mem::swap(&mut self.far, &mut self.trial);
-        // near side a (every guard ≥ 0), far side b (guard `i` < 0); fa, fb: guard i's values,
-        // the retained one halved by Illinois when the same side moves twice in a row
-        let first_turned = |g_near: &[f64], g: &[f64]| {
-            // the guard whose linear interpolation turns first
-            let mut best = (f64::INFINITY, 0);
-            for j in 0..ng {
-                if g[j] < 0.0 {
-                    let s = g_near[j] / (g_near[j] - g[j]);
-                    if s < best.0 {
-                        best = (s, j);
-                    }
-                }
-            }
-            best.1
-        };
-        let mut i = first_turned(&self.g_near, &self.g_trial);
-        let (mut a, mut b) = (0.0, span);
-        let (mut fa, mut fb) = (self.g_near[i], self.g_trial[i]);
-        let mut side = 0i8;
-        for _ in 0..MAX_EVENT_ITERATIONS {
-            if b - a <= tol {
-                break;
-            }
-            let mut tau = (a * fb - b * fa) / (fb - fa);
-            if !(tau > a && tau < b) {
-                tau = 0.5 * (a + b);
-            }
-            self.trial.copy_from_slice(&self.x0);
-            if !rk4.step(&InMode { sys, mode }, &mut self.trial, tau) {
-                return (b, false);
-            }
-            sys.guards(&self.trial, mode, &mut self.g_trial);
-            if self.g_trial.iter().any(|&g| g < 0.0) {
-                // a guard has turned by tau: the new far side (maybe another guard's)
-                let j = first_turned(&self.g_near, &self.g_trial);
-                b = tau;
-                fb = self.g_trial[j];
-                std::mem::swap(&mut self.far, &mut self.trial);
-                if j != i {
-                    i = j;
-                    fa = self.g_near[i];
-                    side = 0;
-                } else {
-                    if side == -1 {
-                        fa *= 0.5;
-                    }
-                    side = -1;
-                }
-            } else {
-                a = tau;
-                self.g_near.copy_from_slice(&self.g_trial);
-                fa = self.g_near[i];
-                if side == 1 {
-                    fb *= 0.5;
-                }
-                side = 1;
-            }
-        }
-        (b, true)
-    }
-}
-
-/// Workspace of the classic 4-stage Runge–Kutta method; allocated once, reused every step.
-#[derive(Clone, Debug)]
-pub struct Rk4 {
-    k: Vec<f64>,
-    acc: Vec<f64>,
-    stage: Vec<f64>,
-    next: Vec<f64>,
-}
-
-impl Rk4 {
-    /// Workspace for states of length `dim`.
-    pub fn new(dim: usize) -> Rk4 {
-        Rk4 {
-            k: vec![0.0; dim],
-            acc: vec![0.0; dim],
-            stage: vec![0.0; dim],
-            next: vec![0.0; dim],
-        }
-    }
-
-    /// One RK4 step of size `h` (s). The new state replaces `x` only if every entry is finite;
-    /// otherwise `x` is left as it was and `false` is returned.
-    #[inline]
-    pub fn step<S: OdeSystem>(&mut self, sys: &S, x: &mut Vec<f64>, h: f64) -> bool {
-        // the system's length, a constant for a compile-time N (SizedChain)
-        let d = sys.dim();
-        assert_eq!(
-            x.len(),
-            d,
-            "state length differs from the system's dimension"
-        );
-        let (k, acc, stage, next) = (
-            &mut self.k[..d],
-            &mut self.acc[..d],
-            &mut self.stage[..d],
-            &mut self.next[..d],
-        );
-        let half = 0.5 * h;
-        sys.derivative(x, acc); // k1, written straight into the weighted sum
-        stage_first(stage, x, acc, half);
-        sys.derivative(stage, k); // k2
-        stage_next(acc, stage, x, k, half);
-        sys.derivative(stage, k); // k3
-        stage_next(acc, stage, x, k, h);
-        sys.derivative(stage, k); // k4
-        let bad = combine(next, x, acc, k, h / 6.0);
-        if !bad {
-            std::mem::swap(x, &mut self.next);
-            true
-        } else {
-            false
-        }
-    }
-
-    /// The state before the last successful [`Rk4::step`], which keeps it (its buffer is swapped
-    /// with the new state's).
-    pub fn previous(&self) -> &[f64] {
-        &self.next
-    }
-}
-
-// The stage updates take their vectors as arguments, not as fields of `Rk4`: only then does
-// LLVM know that they do not overlap, and vectorise the loops. Same arithmetic either way.
-
-/// After `k1`: `stage = x + c k1`.
-#[inline]
-fn stage_first(stage: &mut [f64], x: &[f64], k: &[f64], c: f64) {
-    let d = x.len();
-    let (stage, k) = (&mut stage[..d], &k[..d]);
-    for i in 0..d {
-        stage[i] = x[i] + c * k[i];
-    }
-}
-
-/// After `k2`, `k3`: `acc += 2 k`, `stage = x + c k`.
-#[inline]
-fn stage_next(acc: &mut [f64], stage: &mut [f64], x: &[f64], k: &[f64], c: f64) {
-    let d = x.len();
-    let (acc, stage, k) = (&mut acc[..d], &mut stage[..d], &k[..d]);
-    for i in 0..d {
-        acc[i] += 2.0 * k[i];
-        stage[i] = x[i] + c * k[i];
-    }
-}
-
-/// After `k4`: `next = x + sixth (acc + k4)`; returns whether an entry is not finite (an OR of
-/// flags, an integer reduction that vectorises, unlike a float sum).
-#[inline]
-fn combine(next: &mut [f64], x: &[f64], acc: &[f64], k: &[f64], sixth: f64) -> bool {
-    let d = x.len();
-    let (next, acc, k) = (&mut next[..d], &acc[..d], &k[..d]);
-    let mut bad = false;
-    for i in 0..d {
-        let v = x[i] + sixth * (acc[i] + k[i]);
-        next[i] = v;
-        bad |= !v.is_finite();
-    }
-    bad
-}
 
 /// The inputs by FMU name, for the finiteness checks.
 fn input_values(loads: Loads) -> [(&'static str, f64); 4] {
@@ -535,7 +159,7 @@ impl Simulation {
             }
         }
         let chain = Chain::new(&params)?;
-        let limit = chain.rk4_stability_limit();
+        let limit = rk4_stability_limit(&chain);
         if params.h_int > limit {
             return Err(ParamError::StepTooLarge {
                 h_int: params.h_int,
@@ -556,7 +180,7 @@ impl Simulation {
         // the body region starts d_H above the tip, approaching at v_H (at rest when off)
         x[lay.y_h()] = p[n] + params.d_h;
         x[lay.v_h()] = if params.contact { -params.v_h } else { 0.0 };
-        chain.update_maxima(&mut x);
+        maxima::update(&chain, &mut x);
         let dim = lay.dim();
         Ok(Simulation {
             params,
@@ -718,7 +342,7 @@ impl Simulation {
             if !self.rk4.step(&sys, &mut self.x, h) {
                 return Some(k);
             }
-            self.chain.update_maxima_for::<N>(&mut self.x);
+            sys.after_step(&mut self.x);
         }
         None
     }
@@ -742,7 +366,7 @@ impl Simulation {
             {
                 return Some(k);
             }
-            self.chain.update_maxima_for::<N>(&mut self.x);
+            sys.after_step(&mut self.x);
         }
         None
     }
@@ -793,6 +417,7 @@ impl Simulation {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::integrate::events::InMode;
 
     /// `ẋ = SLOPES[m]` in mode `m`, the mode `m` holding for `x` in
     /// `(BOUNDS[m−1], BOUNDS[m]]`: a piecewise-linear exact solution with kinks where `x` crosses
