@@ -227,6 +227,12 @@ impl Chain {
         }
     }
 
+    /// The node mass matrix's bands: its diagonal and its constant off-diagonal `m/4 − J/l²`
+    /// (kg).
+    pub fn mass_bands(&self) -> (&[f64], f64) {
+        (&self.mass_diag, self.mass_off)
+    }
+
     /// Solves `M_p x = b` in place with the precomputed [`MassSolver`] (O(N), no allocation).
     #[inline]
     pub fn solve_mass(&self, b: &mut [f64]) {

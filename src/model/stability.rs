@@ -42,104 +42,329 @@ impl Params {
 /// Every eigenvalue `lambda` of the linearised `M ẍ + S ẋ + K x = 0` solves
 /// `lambda² + s lambda + w = 0` with the Rayleigh quotients `s = x*Sx/x*Mx` and
 /// `w = x*Kx/x*Mx` of its own eigenvector, so `s ∈ [0, sigma_max]`, `w ∈ [0, omega2_max]`,
-/// the top eigenvalues of `M⁻¹S` and `M⁻¹K` (power iteration). [`rk4_limit_bounded`] keeps
+/// the top eigenvalues of `M⁻¹S` and `M⁻¹K` (bisection on the inertia, from above). [`rk4_limit_bounded`] keeps
 /// every root of that box inside the RK4 region. Because a joint's tangent stiffness is
 /// largest at `alpha = 0`, the bound holds in every state. Both extremes matter: with the
 /// default preloads the stiff joints' zig-zag mode limits the step; with small preloads the
 /// overdamped joint modes (`lambda ≈ −sigma_max`) do.
 pub fn rk4_stability_limit(chain: &Chain) -> f64 {
-    // The cable couples the tip and the drop mass; `k_d |x_tip − x_m|² ≤ 2 k_d (|x_tip|² +
-    // |x_m|²)` bounds its share by 2 k_d on the tip node or 2 k_d/m_d on the drop mass alone.
-    let ((mut k_tip, c_tip), drop_mode) = match chain.impactor() {
-        Some(imp) => imp.stiffness_bound(),
-        None => ((0.0, 0.0), (0.0, 0.0)),
-    };
-    // the contact spring likewise: 2 K_H on the tip node, or 2 K_H/m_H on the body alone
-    let body_mode = match chain.contact() {
-        Some(c) => {
-            let (on_tip, alone) = c.stiffness_bound();
-            k_tip += on_tip;
-            alone
-        }
-        None => 0.0,
-    };
-    let omega2 = top_eigenvalue(chain, |x, y| stiffness_times(chain, x, k_tip, y))
-        .max(drop_mode.0)
-        .max(body_mode);
-    let sigma = top_eigenvalue(chain, |x, y| damping_times(chain, x, c_tip, y)).max(drop_mode.1);
-    rk4_limit_bounded(omega2, sigma)
+    let input = Input::of(chain);
+    // the limit is a function of exactly these numbers: the analysis runs once per beam and
+    // process, however many times `Params::defaults` and `Simulation::new` ask for it
+    let key = input.key(chain);
+    if let Some(limit) = memo::get(key) {
+        return limit;
+    }
+    let omega2 = top_eigenvalue(chain, &input.k)
+        .max(input.drop_mode.0)
+        .max(input.body_mode);
+    let sigma = top_eigenvalue(chain, &input.s).max(input.drop_mode.1);
+    let limit = rk4_limit_bounded(omega2, sigma);
+    #[cfg(test)]
+    memo::RUNS.with(|r| r.set(r.get() + 1));
+    memo::put(key, limit);
+    limit
 }
 
-/// Largest eigenvalue of `M⁻¹ A` for a symmetric positive semidefinite `A` given as the
-/// product `apply(x, y): y = A x`, by power iteration (Rayleigh quotient, 1/s² or 1/s).
-fn top_eigenvalue(chain: &Chain, apply: impl Fn(&[f64], &mut [f64])) -> f64 {
+/// What the analysis reads of a beam: its stiffness and damping operators and the modes of the
+/// bodies hung on the tip.
+struct Input {
+    /// `K` at `alpha = 0` with the tip's share of the cable and the contact (N/m).
+    k: Pentadiagonal,
+    /// `S` with the cable's damper on the tip (N s/m).
+    s: Pentadiagonal,
+    /// The drop mass alone on its cable, `(2 k_d/m_d, 2 c_d/m_d)` (1/s², 1/s).
+    drop_mode: (f64, f64),
+    /// The body region alone on its spring, `2 K_H/m_H` (1/s²).
+    body_mode: f64,
+}
+
+impl Input {
+    /// The analysis' input for `chain`.
+    fn of(chain: &Chain) -> Input {
+        // The cable couples the tip and the drop mass; `k_d |x_tip − x_m|² ≤ 2 k_d (|x_tip|² +
+        // |x_m|²)` bounds its share by 2 k_d on the tip node or 2 k_d/m_d on the drop mass
+        // alone.
+        let ((mut k_tip, c_tip), drop_mode) = match chain.impactor() {
+            Some(imp) => imp.stiffness_bound(),
+            None => ((0.0, 0.0), (0.0, 0.0)),
+        };
+        // the contact spring likewise: 2 K_H on the tip node, or 2 K_H/m_H on the body alone
+        let body_mode = match chain.contact() {
+            Some(c) => {
+                let (on_tip, alone) = c.stiffness_bound();
+                k_tip += on_tip;
+                alone
+            }
+            None => 0.0,
+        };
+        Input {
+            k: stiffness(chain, k_tip),
+            s: damping(chain, c_tip),
+            drop_mode,
+            body_mode,
+        }
+    }
+
+    /// The memo's key: every number the analysis reads, the mass matrix's bands included.
+    fn key(&self, chain: &Chain) -> memo::Key {
+        let (m_diag, m_off) = chain.mass_bands();
+        let (k, s) = (&self.k, &self.s);
+        memo::Key::of(
+            [&k.diag, &k.off1, &k.off2, &s.diag, &s.off1, &s.off2, m_diag],
+            [m_off, self.drop_mode.0, self.drop_mode.1, self.body_mode],
+        )
+    }
+}
+
+/// The last few stability limits of this process, keyed by every number the analysis reads.
+/// A fixed array in a static (no heap block to leak when an importer unloads the library).
+mod memo {
+    use std::hash::Hasher;
+    use std::sync::Mutex;
+
+    /// 128 bits of the analysis' inputs: SipHash (std's fixed-key `DefaultHasher`) and FNV-1a
+    /// over the same bits, two independent hashes, so that distinct beams share a key with
+    /// probability about 2⁻¹²⁸.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub struct Key(u64, u64);
+
+    impl Key {
+        /// The key of the bands `vectors` and the scalars `scalars` (bit patterns, lengths
+        /// included).
+        pub fn of(vectors: [&[f64]; 7], scalars: [f64; 4]) -> Key {
+            let mut sip = std::collections::hash_map::DefaultHasher::new();
+            let mut fnv = 0xcbf2_9ce4_8422_2325u64;
+            let mut put = |word: u64| {
+                sip.write_u64(word);
+                for byte in word.to_le_bytes() {
+                    fnv = (fnv ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3);
+                }
+            };
+            for v in vectors {
+                put(v.len() as u64);
+                v.iter().for_each(|x| put(x.to_bits()));
+            }
+            scalars.iter().for_each(|x| put(x.to_bits()));
+            Key(sip.finish(), fnv)
+        }
+    }
+
+    /// Entries kept; a round-robin replacement.
+    const SLOTS: usize = 8;
+
+    /// The kept `(key, limit)` pairs and the next slot to replace.
+    struct Slots {
+        entries: [Option<(Key, f64)>; SLOTS],
+        next: usize,
+    }
+
+    static LIMITS: Mutex<Slots> = Mutex::new(Slots {
+        entries: [None; SLOTS],
+        next: 0,
+    });
+
+    /// The limit (s) computed for `key`, if it is still kept.
+    pub fn get(key: Key) -> Option<f64> {
+        let memo = LIMITS.lock().ok()?;
+        memo.entries
+            .iter()
+            .flatten()
+            .find(|(k, _)| *k == key)
+            .map(|(_, h)| *h)
+    }
+
+    /// Keeps the `limit` (s) computed for `key`.
+    pub fn put(key: Key, limit: f64) {
+        if let Ok(mut memo) = LIMITS.lock() {
+            let slot = memo.next;
+            memo.entries[slot] = Some((key, limit));
+            memo.next = (slot + 1) % SLOTS;
+        }
+    }
+
+    #[cfg(test)]
+    thread_local! {
+        /// How many times the analysis itself ran on this thread (tests run one a thread).
+        pub static RUNS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    }
+}
+
+/// A symmetric pentadiagonal matrix in node heights: `diag[k]`, `off1[k]` at `(k, k + 1)` and
+/// `off2[k]` at `(k, k + 2)` (the shape of every joint's 3-point stencil `EᵀE`).
+#[derive(Clone, Debug, PartialEq)]
+struct Pentadiagonal {
+    diag: Vec<f64>,
+    off1: Vec<f64>,
+    off2: Vec<f64>,
+}
+
+impl Pentadiagonal {
+    /// The zero matrix on `n + 1` nodes.
+    fn zeros(n: usize) -> Pentadiagonal {
+        Pentadiagonal {
+            diag: vec![0.0; n + 1],
+            off1: vec![0.0; n],
+            off2: vec![0.0; n.saturating_sub(1)],
+        }
+    }
+
+    /// Adds `s eᵀe` of the stencil `e = (1, −2, 1)` on nodes `i − 1, i, i + 1`.
+    fn add_stencil(&mut self, i: usize, s: f64) {
+        self.diag[i - 1] += s;
+        self.diag[i] += 4.0 * s;
+        self.diag[i + 1] += s;
+        self.off1[i - 1] -= 2.0 * s;
+        self.off1[i] -= 2.0 * s;
+        self.off2[i - 1] += s;
+    }
+
+    /// `y = A x`.
+    fn times(&self, x: &[f64], y: &mut [f64]) {
+        let n = self.diag.len() - 1;
+        for k in 0..=n {
+            let mut s = self.diag[k] * x[k];
+            if k >= 1 {
+                s += self.off1[k - 1] * x[k - 1];
+            }
+            if k >= 2 {
+                s += self.off2[k - 2] * x[k - 2];
+            }
+            if k < n {
+                s += self.off1[k] * x[k + 1];
+            }
+            if k + 1 < n {
+                s += self.off2[k] * x[k + 2];
+            }
+            y[k] = s;
+        }
+    }
+
+    /// Number of eigenvalues of the pencil `(A, M)` below `sigma` (`M` tridiagonal with
+    /// diagonal `m_diag` and constant off-diagonal `m_off`, positive definite): by Sylvester's
+    /// law of inertia, the number of negative pivots of the `LDLᵀ` factorization of
+    /// `A − sigma M`, O(N). `None` if a pivot is not finite.
+    fn count_below(&self, m_diag: &[f64], m_off: f64, sigma: f64) -> Option<usize> {
+        let n = self.diag.len() - 1;
+        let mut negative = 0;
+        // the last two columns' pivots d and multipliers l1 = L(j+1, j), l2 = L(j+2, j)
+        let (mut d1, mut l1_1, mut l2_1) = (1.0, 0.0, 0.0); // column j − 1
+        let (mut d2, mut l2_2) = (1.0, 0.0); // column j − 2
+        for (j, (&a_jj, &m_jj)) in self.diag.iter().zip(m_diag).enumerate() {
+            let a0 = a_jj - sigma * m_jj;
+            let mut d = a0 - l1_1 * l1_1 * d1 - l2_2 * l2_2 * d2;
+            if d == 0.0 {
+                // an eigenvalue at sigma itself: count it as below (the bisection keeps an
+                // upper bound), and go on with a pivot of the right sign
+                d = -f64::EPSILON * (a0.abs() + f64::MIN_POSITIVE);
+            }
+            if !d.is_finite() {
+                return None;
+            }
+            if d < 0.0 {
+                negative += 1;
+            }
+            let (l1, l2) = if j < n {
+                let a1 = self.off1[j] - sigma * m_off;
+                let l1 = (a1 - l2_1 * l1_1 * d1) / d;
+                let l2 = if j + 1 < n { self.off2[j] / d } else { 0.0 };
+                (l1, l2)
+            } else {
+                (0.0, 0.0)
+            };
+            (d2, l2_2) = (d1, l2_1);
+            (d1, l1_1, l2_1) = (d, l1, l2);
+        }
+        Some(negative)
+    }
+}
+
+/// Largest eigenvalue of `M⁻¹ A` (1/s² or 1/s) for the symmetric positive semidefinite
+/// pentadiagonal `A` and the beam's mass matrix `M`, to 1e-13 relative and **from above**:
+/// bisection on the inertia of `A − sigma M` ([`Pentadiagonal::count_below`]), started from a
+/// Rayleigh quotient (a lower bound) and a bound doubled until every eigenvalue lies below it.
+/// Converged at every `N`, in O(N log(1/tol)).
+fn top_eigenvalue(chain: &Chain, a: &Pentadiagonal) -> f64 {
     let n = chain.links();
-    // a zig-zag (the stencils' top mode) with an irregular envelope, so that no mode of
-    // either end is orthogonal to the start
-    let mut x: Vec<f64> = (0..=n)
+    let dim = n + 1;
+    let (m_diag, m_off) = chain.mass_bands();
+    // a zig-zag (the stencils' top mode) with an irregular envelope: its Rayleigh quotient is
+    // a lower bound close to the top
+    let x: Vec<f64> = (0..=n)
         .map(|kk| {
             let sign = if kk % 2 == 0 { 1.0 } else { -1.0 };
             sign * (1.0 + 0.25 * (kk % 3) as f64)
         })
         .collect();
-    let mut ax = vec![0.0; n + 1];
-    let mut mx = vec![0.0; n + 1];
-    let mut top = 0.0;
-    for _ in 0..500 {
-        apply(&x, &mut ax);
-        chain.mass_times(&x, &mut mx);
-        let rq = dot(&x, &ax) / dot(&x, &mx);
-        // next iterate: M⁻¹ A x, normalised to unit max-norm
-        chain.solve_mass(&mut ax);
-        let norm = ax.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-        if !(norm > 0.0 && norm.is_finite()) {
-            return if norm == 0.0 {
-                rq.max(0.0)
-            } else {
-                f64::INFINITY
-            };
-        }
-        x.iter_mut().zip(&ax).for_each(|(xi, yi)| *xi = yi / norm);
-        let converged = (rq - top).abs() <= 1e-10 * rq;
-        top = rq;
-        if converged {
-            break;
+    let (mut ax, mut mx) = (vec![0.0; dim], vec![0.0; dim]);
+    a.times(&x, &mut ax);
+    chain.mass_times(&x, &mut mx);
+    let rq = dot(&x, &ax) / dot(&x, &mx);
+    if !rq.is_finite() {
+        return f64::INFINITY;
+    }
+    let all_below = |sigma: f64| a.count_below(m_diag, m_off, sigma).map(|c| c == dim);
+    let mut lo = rq.max(0.0);
+    let mut hi = lo.max(f64::MIN_POSITIVE);
+    // A = 0 (no damping at all, say): the top eigenvalue is 0
+    if a.diag.iter().all(|&v| v == 0.0) {
+        return 0.0;
+    }
+    loop {
+        match all_below(hi) {
+            Some(true) => break,
+            Some(false) if hi < f64::MAX / 4.0 => {
+                lo = lo.max(0.5 * hi);
+                hi *= 2.0;
+            }
+            _ => return f64::INFINITY,
         }
     }
-    top
+    lo = lo.min(hi);
+    while hi - lo > 1e-13 * hi {
+        let mid = 0.5 * (lo + hi);
+        if !(mid > lo && mid < hi) {
+            break;
+        }
+        match all_below(mid) {
+            Some(true) => hi = mid,
+            Some(false) => lo = mid,
+            None => return f64::INFINITY,
+        }
+    }
+    hi
 }
 
-/// `y = K x`, the tangent stiffness at `alpha = 0` (joints, ground) plus `k_tip` on the tip
-/// node (N/m · units of x).
-fn stiffness_times(chain: &Chain, x: &[f64], k_tip: f64, y: &mut [f64]) {
+/// `K`, the tangent stiffness at `alpha = 0` (joints, ground) plus `k_tip` on the tip node
+/// (N/m), in node heights.
+fn stiffness(chain: &Chain, k_tip: f64) -> Pentadiagonal {
     let n = chain.links();
-    y[..=n].iter_mut().for_each(|v| *v = 0.0);
+    let mut k = Pentadiagonal::zeros(n);
     let il2 = chain.inv_l() * chain.inv_l();
     for i in 1..n {
         let kmax =
             chain.joint(i - 1).max_stiffness() + chain.stops().stiffness(i - 1, f64::INFINITY);
-        let s = kmax * (x[i + 1] - 2.0 * x[i] + x[i - 1]) * il2;
-        y[i - 1] += s;
-        y[i] -= 2.0 * s;
-        y[i + 1] += s;
+        k.add_stencil(i, kmax * il2);
     }
-    chain.ground_springs().add_stiffness_times(x, il2, y);
-    y[n] += k_tip * x[n];
+    let g = chain.ground_springs();
+    let r = g.k_gnd_r * il2;
+    k.diag[0] += g.k_gnd_l + r;
+    k.diag[1] += r;
+    k.off1[0] -= r;
+    k.diag[n] += k_tip;
+    k
 }
 
-/// `y = S x`, the joint dampers `c0 EᵀE` in node heights plus `c_tip` on the tip node
-/// (N s/m · units of x).
-fn damping_times(chain: &Chain, x: &[f64], c_tip: f64, y: &mut [f64]) {
+/// `S`, the joint dampers `c0 EᵀE` in node heights plus `c_tip` on the tip node (N s/m).
+fn damping(chain: &Chain, c_tip: f64) -> Pentadiagonal {
     let n = chain.links();
-    y[..=n].iter_mut().for_each(|v| *v = 0.0);
+    let mut s = Pentadiagonal::zeros(n);
     let s0 = chain.c0() * chain.inv_l() * chain.inv_l();
     for i in 1..n {
-        let s = s0 * (x[i + 1] - 2.0 * x[i] + x[i - 1]);
-        y[i - 1] += s;
-        y[i] -= 2.0 * s;
-        y[i + 1] += s;
+        s.add_stencil(i, s0);
     }
-    y[n] += c_tip * x[n];
+    s.diag[n] += c_tip;
+    s
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -324,5 +549,111 @@ mod tests {
             let limit = rk4_stability_limit(&Chain::new(&p).unwrap());
             assert!(p.h_int == 1e-5 && 1e-5 <= limit, "N = {n}: limit {limit}");
         }
+    }
+
+    /// The pencil's top eigenvalue by dense linear algebra: `C = L⁻¹ A L⁻ᵀ` with `M = L Lᵀ`.
+    fn dense_top(chain: &Chain, a: &Pentadiagonal) -> f64 {
+        use nalgebra::DMatrix;
+        let dim = chain.links() + 1;
+        let (mut am, mut mm) = (DMatrix::zeros(dim, dim), DMatrix::zeros(dim, dim));
+        let (mut e, mut col) = (vec![0.0; dim], vec![0.0; dim]);
+        for j in 0..dim {
+            e.iter_mut().for_each(|v| *v = 0.0);
+            e[j] = 1.0;
+            a.times(&e, &mut col);
+            am.column_mut(j).copy_from_slice(&col);
+            chain.mass_times(&e, &mut col);
+            mm.column_mut(j).copy_from_slice(&col);
+        }
+        let l = mm.cholesky().expect("M is positive definite").l();
+        let li = l.clone().try_inverse().unwrap();
+        let c = &li * am * li.transpose();
+        let c = 0.5 * (&c + c.transpose());
+        c.symmetric_eigen().eigenvalues.max()
+    }
+
+    #[test]
+    fn the_top_eigenvalue_agrees_with_the_dense_one() {
+        // the defaults and beams with stops, an impactor, a contact, no damping, tiny inertia
+        let mut cases: Vec<Params> = [2, 3, 6, 9, 17, 60, 150].map(Params::defaults).to_vec();
+        let mut p = Params::defaults(12);
+        p.alpha_stop = vec![0.05; 11];
+        p.k_stop = 3e3;
+        p.impactor = true;
+        cases.push(p);
+        let mut p = Params::defaults(7);
+        p.contact = true;
+        p.c0 = 0.0;
+        cases.push(p);
+        let mut p = Params::defaults(25);
+        p.j = 1e-9;
+        p.m0.iter_mut()
+            .enumerate()
+            .for_each(|(i, m)| *m *= 1.0 + 0.3 * (i % 4) as f64);
+        cases.push(p);
+        for p in cases {
+            let chain = Chain::new(&p).unwrap();
+            for a in [stiffness(&chain, 800.0), damping(&chain, 1.0)] {
+                let (top, dense) = (top_eigenvalue(&chain, &a), dense_top(&chain, &a));
+                // both reduce the pencil through M: the dense solver through its Cholesky
+                // factor, the inertia count through LDLᵀ of A − sigma M; each is accurate to
+                // O(κ(M) ε) relative (κ(M) bounded by Gershgorin's discs), plus the bisection's
+                // own 1e-13
+                let (m_diag, m_off) = chain.mass_bands();
+                let m_max = m_diag.iter().fold(0.0f64, |a, &d| a.max(d)) + 2.0 * m_off.abs();
+                let m_min = m_diag
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &d)| d - m_off.abs() * if k == 0 || k == p.n { 1.0 } else { 2.0 })
+                    .fold(f64::INFINITY, f64::min);
+                let kappa = m_max / m_min;
+                let tol = (1e-13 + 64.0 * kappa * f64::EPSILON) * dense.abs();
+                assert!(
+                    top >= dense - tol && top <= dense + tol,
+                    "N = {}: bisection {top:e}, dense {dense:e}",
+                    p.n
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_limit_converges_at_every_size() {
+        // the old power iteration stopped at its 500-iteration cap for N >= 600, from below;
+        // the bisection brackets the top eigenvalue to 1e-13 wherever it is: doubling the
+        // tolerance changes the limit by no more than that
+        for n in [600, 3000, 6000] {
+            let chain = Chain::new(&Params::defaults(n)).unwrap();
+            let a = stiffness(&chain, 0.0);
+            let top = top_eigenvalue(&chain, &a);
+            let (m_diag, m_off) = chain.mass_bands();
+            assert_eq!(a.count_below(m_diag, m_off, top), Some(n + 1), "N = {n}");
+            assert!(
+                a.count_below(m_diag, m_off, top * (1.0 - 1e-12)).unwrap() < n + 1,
+                "N = {n}: not tight"
+            );
+        }
+    }
+
+    #[test]
+    fn the_analysis_runs_once_per_beam() {
+        let runs = || memo::RUNS.with(|r| r.get());
+        // a beam no other test builds (N = 613, beyond the sizes where defaults skip it)
+        let before = runs();
+        let p = Params::defaults(613);
+        assert_eq!(runs(), before + 1, "Params::defaults runs the analysis");
+        let sim = crate::integrate::Simulation::new(p.clone(), Default::default(), 0.0);
+        assert!(sim.is_ok());
+        let limit = rk4_stability_limit(&Chain::new(&p).unwrap());
+        assert_eq!(runs(), before + 1, "Simulation::new and the call found it");
+        assert!(p.h_int <= limit);
+        // another beam is analysed afresh, and differs
+        let mut q = p.clone();
+        q.k_gnd_l *= 1.5;
+        let other = rk4_stability_limit(&Chain::new(&q).unwrap());
+        assert_eq!(runs(), before + 2);
+        assert_ne!(other.to_bits(), limit.to_bits());
+        let chain = Chain::new(&p).unwrap();
+        assert_eq!(memo::get(Input::of(&chain).key(&chain)), Some(limit));
     }
 }
