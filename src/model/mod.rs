@@ -30,6 +30,7 @@ pub mod chain;
 pub mod contact;
 pub mod dense;
 pub mod energy;
+pub mod jacobian;
 pub mod joint;
 pub mod layout;
 pub mod loads;
