@@ -26,14 +26,14 @@ fn random_state(chain: &Chain, rng: &mut Rng, cable_e: f64, delta: f64) -> Vec<f
     let l = chain.l();
     let mut x = vec![0.0; lay.dim()];
     let (mut theta, mut p) = (0.0, 0.0);
-    for k in 1..=n {
+    for x_k in &mut x[1..=n] {
         theta += 3e-3 * rng.next();
         p += l * theta;
-        x[k] = p;
+        *x_k = p;
     }
     x[0] = 1e-6 * rng.next();
-    for k in 0..=n {
-        x[lay.v() + k] = 0.1 * rng.next();
+    for v_k in &mut x[lay.v()..=lay.v() + n] {
+        *v_k = 0.1 * rng.next();
     }
     if let Some(imp) = chain.impactor() {
         x[lay.y_m()] = x[n] - imp.l_d - cable_e;
@@ -192,5 +192,73 @@ fn the_directional_derivative_is_linear_in_the_direction() {
             (jab[i] - want).abs() <= 1e-12 * scale.max(1e-300),
             "entry {i}"
         );
+    }
+}
+
+#[test]
+fn the_adjoint_is_the_transpose_of_the_directional_derivative() {
+    use sstruct::model::jacobian::adjoint_derivative;
+    // ⟨w, J (d, du)⟩ = ⟨Jᵀ w, d⟩ + ⟨(∂f/∂u)ᵀ w, du⟩ for random w, d, du: both sides the same
+    // bilinear form summed in a different order, equal to rounding (1e-12 of the sum of the
+    // terms' magnitudes)
+    let mut rng = Rng(0x51f1_5eed);
+    for n in [2, 3, 6, 9, 50, 600] {
+        for (impactor, contact, stops) in [(false, false, false), (true, true, true)] {
+            let mut p = Params::defaults(n);
+            p.impactor = impactor;
+            p.contact = contact;
+            if stops {
+                p.alpha_stop = vec![2e-3; n - 1];
+                p.k_stop = 500.0;
+            }
+            let chain = Chain::new(&p).unwrap();
+            let loads = Loads {
+                t_r: 1.5,
+                m_r: -0.2,
+                y_base: 1e-6,
+                theta_base: -1e-5,
+            };
+            for (e, delta, clipped) in [
+                (2e-3, 1e-4, false),
+                (1e-3, -1e-4, true),
+                (-1e-2, 2e-4, false),
+            ] {
+                let mut x = random_state(&chain, &mut rng, e, delta);
+                if impactor && clipped {
+                    let lay = chain.layout();
+                    x[lay.v_m()] = x[lay.v() + n] + 2.0 * p.k_d * e.abs() / p.c_d;
+                }
+                let mut regimes = Regimes::default();
+                chain.regimes_at(&x, &mut regimes);
+                let dim = x.len();
+                let d: Vec<f64> = (0..dim).map(|_| rng.next()).collect();
+                let w: Vec<f64> = (0..dim).map(|_| rng.next()).collect();
+                let du = Loads {
+                    t_r: rng.next(),
+                    m_r: rng.next(),
+                    y_base: rng.next(),
+                    theta_base: rng.next(),
+                };
+                let mut jd = vec![0.0; dim];
+                directional_derivative(&chain, &x, loads, &regimes, &d, du, &mut jd);
+                let mut jtw = vec![0.0; dim];
+                let dut = adjoint_derivative(&chain, &x, loads, &regimes, &w, &mut jtw);
+                let left: Vec<f64> = w.iter().zip(&jd).map(|(a, b)| a * b).collect();
+                let mut right: Vec<f64> = jtw.iter().zip(&d).map(|(a, b)| a * b).collect();
+                right.extend([
+                    dut.t_r * du.t_r,
+                    dut.m_r * du.m_r,
+                    dut.y_base * du.y_base,
+                    dut.theta_base * du.theta_base,
+                ]);
+                let (l, r): (f64, f64) = (left.iter().sum(), right.iter().sum());
+                let mag: f64 = left.iter().chain(&right).map(|t| t.abs()).sum();
+                assert!(
+                    (l - r).abs() <= 1e-12 * mag,
+                    "N = {n} ({regimes:?}): {l:e} vs {r:e} (terms {mag:e})"
+                );
+                assert!(mag > 0.0);
+            }
+        }
     }
 }

@@ -113,3 +113,120 @@ pub fn directional_derivative(
     out_ext[5] = dv_h;
     out_ext[6..9].iter_mut().for_each(|d| *d = 0.0);
 }
+
+/// The adjoint of [`directional_derivative`]: `dx = Jᵀ w` (the state part) and the input part
+/// `(∂f/∂u)ᵀ w`, returned as [`Loads`], so that `⟨w, J·(d, du)⟩ = ⟨dx, d⟩ + ⟨du_out, du⟩` for
+/// every direction. O(N), no allocation: `dx`'s velocity block holds `z = M⁻¹ w_v` (the mass
+/// matrix is symmetric) until the velocities' gradient replaces it, node by node.
+pub fn adjoint_derivative(
+    chain: &Chain,
+    x: &[f64],
+    loads: Loads,
+    regimes: &Regimes,
+    w: &[f64],
+    dx: &mut [f64],
+) -> Loads {
+    let n = chain.links();
+    let lay = Layout { n };
+    let inv_l = chain.inv_l();
+    let il2 = inv_l * inv_l;
+    let (p, v) = (&x[..=n], &x[lay.v()..lay.v() + n + 1]);
+    let (w_p, w_v) = (&w[..=n], &w[lay.v()..lay.v() + n + 1]);
+    let w_ext = &w[lay.y_m()..];
+    let (w_diss, w_work) = (w_ext[2], w_ext[3]);
+    let (gx_pv, gx_ext) = dx.split_at_mut(lay.y_m());
+    let (g_p, z) = gx_pv.split_at_mut(n + 1);
+    gx_ext.iter_mut().for_each(|g| *g = 0.0);
+    g_p.iter_mut().for_each(|g| *g = 0.0);
+    // z = M⁻¹ w_v: the accelerations' weights carried back through the mass matrix, so that
+    // ⟨w_v, δa⟩ = ⟨z, δQ⟩
+    z.copy_from_slice(w_v);
+    chain.solve_mass(z);
+    // the tip force δT enters node N as −δT: weight −z_N (the cable and the contact add theirs)
+    let lambda_tip = -z[n];
+    let omega_tip = (v[n] - v[n - 1]) * inv_l;
+    let g = chain.ground_springs();
+    // inputs: T_r, M_r at the tip (and W_ext = −T_r v_N − M_r omega_tip); the anchor (Eq. 15,
+    // q_0 += k_gnd_l y_base − r, q_1 += r, r = k_gnd_r theta_base/l)
+    let du = Loads {
+        t_r: lambda_tip - v[n] * w_work,
+        m_r: (z[n - 1] - z[n]) * inv_l - omega_tip * w_work,
+        y_base: g.k_gnd_l * z[0],
+        theta_base: g.k_gnd_r * (z[1] - z[0]) * inv_l,
+    };
+    // the joints' springs: s_i = M_i' alpha_i(dp)/l enters ⟨z, δQ⟩ as −sigma_i(z) s_i, sigma
+    // the stencil y_{i+1} − 2 y_i + y_{i−1}: the stencil's transpose of −M_i' sigma_i(z)/l²
+    let stops = chain.stops();
+    for i in 1..n {
+        let sigma_z = z[i + 1] - 2.0 * z[i] + z[i - 1];
+        let alpha = (p[i + 1] - 2.0 * p[i] + p[i - 1]) * inv_l;
+        let mut tangent = chain.joint(i - 1).stiffness(alpha);
+        if stops.any() {
+            tangent += match regimes.stops[i - 1] {
+                StopRegime::Free => 0.0,
+                StopRegime::Upper | StopRegime::Lower => stops.stiffness(i - 1, f64::INFINITY),
+            };
+        }
+        let c = -tangent * sigma_z * il2;
+        g_p[i - 1] += c;
+        g_p[i] -= 2.0 * c;
+        g_p[i + 1] += c;
+    }
+    // the ground springs about the anchor: q_0 += r − k_gnd_l p_0, q_1 −= r, r = k_gnd_r Δp/l²
+    let r = g.k_gnd_r * (z[0] - z[1]) * il2;
+    g_p[0] += -r - g.k_gnd_l * z[0];
+    g_p[1] += r;
+    // the cable: F_d acts on the tip (weight lambda_tip) and the drop mass (w_ext[1]/m_d),
+    // its dissipation on E_diss; δe = δp_N − δy_m, δė = δv_N − δv_m
+    let mut g_v_tip = 0.0;
+    if let Some(imp) = chain.impactor() {
+        let (e, e_dot) = (p[n] - x[lay.y_m()] - imp.l_d, v[n] - x[lay.v_m()]);
+        let lambda_f = lambda_tip + w_ext[1] / imp.m_d;
+        let (w_e, w_e_dot) = match regimes.cable {
+            CableRegime::Slack => (0.0, 0.0),
+            CableRegime::Pulling => (
+                lambda_f * imp.k_d,
+                lambda_f * imp.c_d + w_diss * 2.0 * imp.c_d * e_dot,
+            ),
+            CableRegime::Clipped => (-w_diss * imp.k_d * e_dot, -w_diss * imp.k_d * e),
+        };
+        g_p[n] += w_e;
+        gx_ext[0] = -w_e;
+        g_v_tip += w_e_dot;
+        gx_ext[1] = w_ext[0] - w_e_dot; // ẏ_m = v_m
+    }
+    // the contact: F_c = K_H (y_tip − y_H) on the tip and the body (w_ext[5]/m_H)
+    if let Some(c) = chain.contact() {
+        if regimes.contact {
+            let lambda_c = (lambda_tip + w_ext[5] / c.m_h) * c.k_h;
+            g_p[n] += lambda_c;
+            gx_ext[4] = -lambda_c;
+        }
+        gx_ext[5] = w_ext[4]; // ẏ_H = v_H
+    }
+    // the velocities: the dampers c0 alpha_i(dv)/l (weight −sigma_i(z)/l, as the springs) and
+    // E_diss's power 2 c0 alpha_dot_i alpha_i(dv), the same stencil's transpose of
+    // c_i = (−c0 sigma_i(z) + 2 c0 alpha_dot_i w_diss l)/l². z is overwritten by the gradient
+    // one node behind the joint being read: node i − 1 is complete once joint i is added, and
+    // z_{i−1}, z_i are kept in a rolling window
+    let c0 = chain.c0();
+    let (mut z_prev, mut z_cur) = (z[0], z[1]); // z_{i−1}, z_i
+    let (mut pending_prev, mut pending_cur) = (0.0, 0.0); // nodes i − 1, i so far
+    for i in 1..n {
+        let z_next = z[i + 1];
+        let sigma_z = z_next - 2.0 * z_cur + z_prev;
+        let alpha_dot = (v[i + 1] - 2.0 * v[i] + v[i - 1]) * inv_l;
+        let c = (-c0 * sigma_z + 2.0 * c0 * alpha_dot * w_diss / inv_l) * il2;
+        z[i - 1] = pending_prev + c;
+        (pending_prev, pending_cur) = (pending_cur - 2.0 * c, c);
+        (z_prev, z_cur) = (z_cur, z_next);
+    }
+    z[n - 1] = pending_prev;
+    z[n] = pending_cur;
+    let g_v = z;
+    g_v.iter_mut().zip(w_p).for_each(|(g, wp)| *g += wp); // ṗ = v
+                                                          // W_ext: −T_r v_N − M_r (v_N − v_{N−1})/l
+    g_v[n] += g_v_tip - (loads.t_r + loads.m_r * inv_l) * w_work;
+    g_v[n - 1] += loads.m_r * inv_l * w_work;
+    du
+}
