@@ -5,9 +5,11 @@
 //! Co-Simulation FMU and a C library.
 //!
 //! Layers, each knowing only those above it in this list:
-//! - [`model`]: the physics (parameters, joint law, O(N) and dense formulations, statics,
-//!   outputs). No FMI, no C types.
-//! - [`integrate`]: RK4 and the [`integrate::Simulation`] that owns a beam's state and time.
+//! - [`model`]: the physics — one module per law, the assembled right-hand side with its modes
+//!   and event indicators ([`model::chain`], [`model::rhs`]), its Jacobians, the stability
+//!   analysis, statics, outputs. No FMI, no C types.
+//! - [`integrate`]: the integrators of that right-hand side (RK4, RK4 with located switches)
+//!   and the [`integrate::Simulation`] that owns a beam's state and time.
 //! - [`variables`]: the one table of variables (names, value references, units, descriptions).
 //! - [`instance`]: a beam behind that table, read and written by variable.
 //! - [`description`]: the generated `modelDescription.xml` and its GUID.
