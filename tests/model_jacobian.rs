@@ -44,6 +44,27 @@ fn random_state(chain: &Chain, rng: &mut Rng, cable_e: f64, delta: f64) -> Vec<f
     x
 }
 
+/// The defaults for `n` links with the impactor, the body region and end stops (at 2e-3 rad,
+/// inside the states' range of joint angles) on or off.
+fn beam(n: usize, impactor: bool, contact: bool, stops: bool) -> Params {
+    let mut p = Params::defaults(n);
+    p.impactor = impactor;
+    p.contact = contact;
+    if stops {
+        p.alpha_stop = vec![2e-3; n - 1];
+        p.k_stop = 500.0;
+    }
+    p
+}
+
+/// Inputs of every kind, the base moved.
+const LOADS: Loads = Loads {
+    t_r: 1.5,
+    m_r: -0.2,
+    y_base: 1e-6,
+    theta_base: -1e-5,
+};
+
 /// Largest difference between `a` and `b` relative to the largest entry of `b`, over the
 /// entries `range`.
 fn rel_err(a: &[f64], b: &[f64], range: std::ops::Range<usize>) -> f64 {
@@ -110,20 +131,9 @@ fn the_directional_derivative_matches_finite_differences_in_every_regime() {
             (false, true, true),
             (true, true, true),
         ] {
-            let mut p = Params::defaults(n);
-            p.impactor = impactor;
-            p.contact = contact;
-            if stops {
-                p.alpha_stop = vec![2e-3; n - 1];
-                p.k_stop = 500.0;
-            }
+            let p = beam(n, impactor, contact, stops);
             let chain = Chain::new(&p).unwrap();
-            let loads = Loads {
-                t_r: 1.5,
-                m_r: -0.2,
-                y_base: 1e-6,
-                theta_base: -1e-5,
-            };
+            let loads = LOADS;
             // taut and pulling, taut and clipped (a fast shortening), slack; in contact or not
             for (e, delta) in [(2e-3, 1e-4), (1e-3, -1e-4), (-1e-2, 2e-4)] {
                 for trial in 0..4 {
@@ -204,20 +214,9 @@ fn the_adjoint_is_the_transpose_of_the_directional_derivative() {
     let mut rng = Rng(0x51f1_5eed);
     for n in [2, 3, 6, 9, 50, 600] {
         for (impactor, contact, stops) in [(false, false, false), (true, true, true)] {
-            let mut p = Params::defaults(n);
-            p.impactor = impactor;
-            p.contact = contact;
-            if stops {
-                p.alpha_stop = vec![2e-3; n - 1];
-                p.k_stop = 500.0;
-            }
+            let p = beam(n, impactor, contact, stops);
             let chain = Chain::new(&p).unwrap();
-            let loads = Loads {
-                t_r: 1.5,
-                m_r: -0.2,
-                y_base: 1e-6,
-                theta_base: -1e-5,
-            };
+            let loads = LOADS;
             for (e, delta, clipped) in [
                 (2e-3, 1e-4, false),
                 (1e-3, -1e-4, true),

@@ -25,6 +25,7 @@
 //! operations (+, −, ×, ÷, sqrt) are left to the hardware.
 
 pub mod atan;
+pub(crate) mod banded;
 pub mod cable;
 pub mod chain;
 pub mod contact;

@@ -5,6 +5,7 @@
 //! [`Params::defaults`] uses it to choose the default `h_int` of a long beam, and
 //! [`crate::integrate::Simulation`] to refuse a step beyond it.
 
+use super::banded::Pentadiagonal;
 use super::chain::Chain;
 use super::params::{step_below, Params, PAPER_STEP_STABLE_UP_TO};
 
@@ -111,7 +112,7 @@ impl Input {
         let (m_diag, m_off) = chain.mass_bands();
         let (k, s) = (&self.k, &self.s);
         memo::Key::of(
-            [&k.diag, &k.off1, &k.off2, &s.diag, &s.off1, &s.off2, m_diag],
+            [&k.d0, &k.d1, &k.d2, &s.d0, &s.d1, &s.d2, m_diag],
             [m_off, self.drop_mode.0, self.drop_mode.1, self.body_mode],
         )
     }
@@ -190,95 +191,6 @@ mod memo {
     }
 }
 
-/// A symmetric pentadiagonal matrix in node heights: `diag[k]`, `off1[k]` at `(k, k + 1)` and
-/// `off2[k]` at `(k, k + 2)` (the shape of every joint's 3-point stencil `EᵀE`).
-#[derive(Clone, Debug, PartialEq)]
-struct Pentadiagonal {
-    diag: Vec<f64>,
-    off1: Vec<f64>,
-    off2: Vec<f64>,
-}
-
-impl Pentadiagonal {
-    /// The zero matrix on `n + 1` nodes.
-    fn zeros(n: usize) -> Pentadiagonal {
-        Pentadiagonal {
-            diag: vec![0.0; n + 1],
-            off1: vec![0.0; n],
-            off2: vec![0.0; n.saturating_sub(1)],
-        }
-    }
-
-    /// Adds `s eᵀe` of the stencil `e = (1, −2, 1)` on nodes `i − 1, i, i + 1`.
-    fn add_stencil(&mut self, i: usize, s: f64) {
-        self.diag[i - 1] += s;
-        self.diag[i] += 4.0 * s;
-        self.diag[i + 1] += s;
-        self.off1[i - 1] -= 2.0 * s;
-        self.off1[i] -= 2.0 * s;
-        self.off2[i - 1] += s;
-    }
-
-    /// `y = A x`.
-    fn times(&self, x: &[f64], y: &mut [f64]) {
-        let n = self.diag.len() - 1;
-        for k in 0..=n {
-            let mut s = self.diag[k] * x[k];
-            if k >= 1 {
-                s += self.off1[k - 1] * x[k - 1];
-            }
-            if k >= 2 {
-                s += self.off2[k - 2] * x[k - 2];
-            }
-            if k < n {
-                s += self.off1[k] * x[k + 1];
-            }
-            if k + 1 < n {
-                s += self.off2[k] * x[k + 2];
-            }
-            y[k] = s;
-        }
-    }
-
-    /// Number of eigenvalues of the pencil `(A, M)` below `sigma` (`M` tridiagonal with
-    /// diagonal `m_diag` and constant off-diagonal `m_off`, positive definite): by Sylvester's
-    /// law of inertia, the number of negative pivots of the `LDLᵀ` factorization of
-    /// `A − sigma M`, O(N). `None` if a pivot is not finite.
-    fn count_below(&self, m_diag: &[f64], m_off: f64, sigma: f64) -> Option<usize> {
-        let n = self.diag.len() - 1;
-        let mut negative = 0;
-        // the last two columns' pivots d and multipliers l1 = L(j+1, j), l2 = L(j+2, j)
-        let (mut d1, mut l1_1, mut l2_1) = (1.0, 0.0, 0.0); // column j − 1
-        let (mut d2, mut l2_2) = (1.0, 0.0); // column j − 2
-        for (j, (&a_jj, &m_jj)) in self.diag.iter().zip(m_diag).enumerate() {
-            let a0 = a_jj - sigma * m_jj;
-            let mut d = a0 - l1_1 * l1_1 * d1 - l2_2 * l2_2 * d2;
-            if d == 0.0 {
-                // an eigenvalue at sigma itself: count it as below (the bisection keeps an
-                // upper bound), and go on with a pivot of the right sign
-                d = -f64::EPSILON * (a0.abs() + f64::MIN_POSITIVE);
-            }
-            if !d.is_finite() {
-                return None;
-            }
-            if d < 0.0 {
-                negative += 1;
-            }
-            let (l1, l2) = if j < n {
-                let a1 = self.off1[j] - sigma * m_off;
-                let l1 = (a1 - l2_1 * l1_1 * d1) / d;
-                let l2 = if j + 1 < n { self.off2[j] / d } else { 0.0 };
-                (l1, l2)
-            } else {
-                (0.0, 0.0)
-            };
-            (d2, l2_2) = (d1, l2_1);
-            (d1, l1_1, l2_1) = (d, l1, l2);
-        }
-        Some(negative)
-    }
-}
-
 /// Largest eigenvalue of `M⁻¹ A` (1/s² or 1/s) for the symmetric positive semidefinite
 /// pentadiagonal `A` and the beam's mass matrix `M`, to 1e-13 relative and **from above**:
 /// bisection on the inertia of `A − sigma M` ([`Pentadiagonal::count_below`]), started from a
@@ -307,7 +219,7 @@ fn top_eigenvalue(chain: &Chain, a: &Pentadiagonal) -> f64 {
     let mut lo = rq.max(0.0);
     let mut hi = lo.max(f64::MIN_POSITIVE);
     // A = 0 (no damping at all, say): the top eigenvalue is 0
-    if a.diag.iter().all(|&v| v == 0.0) {
+    if a.d0.iter().all(|&v| v == 0.0) {
         return 0.0;
     }
     loop {
@@ -339,7 +251,7 @@ fn top_eigenvalue(chain: &Chain, a: &Pentadiagonal) -> f64 {
 /// (N/m), in node heights.
 fn stiffness(chain: &Chain, k_tip: f64) -> Pentadiagonal {
     let n = chain.links();
-    let mut k = Pentadiagonal::zeros(n);
+    let mut k = Pentadiagonal::zeros(n + 1);
     let il2 = chain.inv_l() * chain.inv_l();
     for i in 1..n {
         let kmax =
@@ -347,23 +259,20 @@ fn stiffness(chain: &Chain, k_tip: f64) -> Pentadiagonal {
         k.add_stencil(i, kmax * il2);
     }
     let g = chain.ground_springs();
-    let r = g.k_gnd_r * il2;
-    k.diag[0] += g.k_gnd_l + r;
-    k.diag[1] += r;
-    k.off1[0] -= r;
-    k.diag[n] += k_tip;
+    k.add_ground(g.k_gnd_l, g.k_gnd_r, il2);
+    k.d0[n] += k_tip;
     k
 }
 
 /// `S`, the joint dampers `c0 EᵀE` in node heights plus `c_tip` on the tip node (N s/m).
 fn damping(chain: &Chain, c_tip: f64) -> Pentadiagonal {
     let n = chain.links();
-    let mut s = Pentadiagonal::zeros(n);
+    let mut s = Pentadiagonal::zeros(n + 1);
     let s0 = chain.c0() * chain.inv_l() * chain.inv_l();
     for i in 1..n {
         s.add_stencil(i, s0);
     }
-    s.diag[n] += c_tip;
+    s.d0[n] += c_tip;
     s
 }
 

@@ -22,6 +22,7 @@
 //! `Mb_i = T_r (N−i) l + m g l (N−i)²/2 + M_r`, and `y_l = −(N m g + T_r)/k_gnd_l`,
 //! `theta_1 = −(T_r N l + m g l N²/2 + M_r)/k_gnd_r`.
 
+use super::banded::Pentadiagonal;
 use super::chain::Chain;
 use super::loads::Loads;
 use super::params::Params;
@@ -125,7 +126,7 @@ fn newton(
     let zero = vec![0.0; n + 1];
     let mut q = vec![0.0; n + 1];
     let mut trial = vec![0.0; n + 1];
-    let mut band = Pentadiagonal::new(n + 1);
+    let mut band = Pentadiagonal::zeros(n + 1);
     let norm = |v: &[f64]| v.iter().fold(0.0f64, |a, b| a.max(b.abs()));
     chain.forces(&p, &zero, loads.t_r, loads.m_r, &mut q);
     chain.add_base_forces(loads, &mut q);
@@ -204,78 +205,10 @@ fn tangent_stiffness(chain: &Chain, p: &[f64], k: &mut Pentadiagonal) {
     for i in 1..n {
         let alpha = (p[i + 1] - 2.0 * p[i] + p[i - 1]) / chain.l();
         let s = (chain.joint(i - 1).stiffness(alpha) + chain.stop_stiffness(i - 1, alpha)) * il2;
-        // s · w wᵀ with w = (1, −2, 1) on nodes i−1, i, i+1
-        k.d0[i - 1] += s;
-        k.d0[i] += 4.0 * s;
-        k.d0[i + 1] += s;
-        k.d1[i - 1] -= 2.0 * s;
-        k.d1[i] -= 2.0 * s;
-        k.d2[i - 1] += s;
+        k.add_stencil(i, s);
     }
     let (k_gnd_l, k_gnd_r) = chain.ground();
-    let r = k_gnd_r * il2;
-    k.d0[0] += k_gnd_l + r;
-    k.d0[1] += r;
-    k.d1[0] -= r;
-}
-
-/// A symmetric positive definite pentadiagonal matrix: diagonal `d0`, first and second
-/// super-diagonals `d1`, `d2`.
-struct Pentadiagonal {
-    d0: Vec<f64>,
-    d1: Vec<f64>,
-    d2: Vec<f64>,
-}
-
-impl Pentadiagonal {
-    fn new(n: usize) -> Self {
-        Pentadiagonal {
-            d0: vec![0.0; n],
-            d1: vec![0.0; n],
-            d2: vec![0.0; n],
-        }
-    }
-
-    fn clear(&mut self) {
-        for v in [&mut self.d0, &mut self.d1, &mut self.d2] {
-            v.iter_mut().for_each(|x| *x = 0.0);
-        }
-    }
-
-    /// Banded Cholesky `K = L Lᵀ` (bandwidth 2), then solves `K x = b` in place.
-    fn factor_and_solve(&mut self, b: &mut [f64]) {
-        let n = self.d0.len();
-        // L's diagonal, first and second sub-diagonals overwrite d0, d1, d2.
-        for i in 0..n {
-            let e1m = if i >= 1 { self.d1[i - 1] } else { 0.0 };
-            let e2m = if i >= 2 { self.d2[i - 2] } else { 0.0 };
-            let e2m1 = if i >= 1 { self.d2[i - 1] } else { 0.0 };
-            let dii = (self.d0[i] - e1m * e1m - e2m * e2m).sqrt();
-            self.d0[i] = dii;
-            self.d1[i] = (self.d1[i] - e2m1 * e1m) / dii;
-            self.d2[i] /= dii;
-        }
-        for i in 0..n {
-            let mut y = b[i];
-            if i >= 1 {
-                y -= self.d1[i - 1] * b[i - 1];
-            }
-            if i >= 2 {
-                y -= self.d2[i - 2] * b[i - 2];
-            }
-            b[i] = y / self.d0[i];
-        }
-        for i in (0..n).rev() {
-            let mut x = b[i];
-            if i + 1 < n {
-                x -= self.d1[i] * b[i + 1];
-            }
-            if i + 2 < n {
-                x -= self.d2[i] * b[i + 2];
-            }
-            b[i] = x / self.d0[i];
-        }
-    }
+    k.add_ground(k_gnd_l, k_gnd_r, il2);
 }
 
 /// Bending moment `Mb_i` at joint `i` (1-based) under `loads` (N m):
