@@ -218,16 +218,22 @@ impl Instance {
         Ok(())
     }
 
-    /// Advances the simulation to `t_end` (s), re-anchored at `t_from` (s), with the inputs as set.
+    /// Advances the simulation to `t_end` (s), re-anchored at `t_from` (s), with the inputs as set;
+    /// a refused interval leaves the time as it was.
     pub fn advance(&mut self, t_from: f64, t_end: f64) -> Result<u64, StepError> {
         let loads = self.loads;
         let sim = self
             .sim
             .as_mut()
             .ok_or(StepError::BadInterval { t: t_from, t_end })?;
+        let t_before = sim.time();
         sim.set_time(t_from);
         sim.set_loads(loads);
         let r = sim.advance_to(t_end);
+        if let Err(StepError::BadInterval { .. } | StepError::TooMuchWork { .. }) = r {
+            // a refused interval changes nothing, not even the re-anchored time
+            sim.set_time(t_before);
+        }
         self.invalidate();
         r
     }

@@ -419,15 +419,24 @@ pub fn substeps(h: f64, h_max: f64) -> u64 {
     }
 }
 
+/// Longest interval (s) within [`MAX_STEP_WORK`] for `nodes` nodes and substep `h_int` (s).
+pub fn max_interval(nodes: u64, h_int: f64) -> f64 {
+    (MAX_STEP_WORK / nodes.max(1)) as f64 * h_int
+}
+
 /// Largest joint or link angle (rad) a state may reach before it counts as diverged: at `pi/2`
 /// a link stands vertical, far outside the small-angle model (valid for `|theta| ≤ 0.2 rad`).
 pub const ANGLE_LIMIT: f64 = FRAC_PI_2;
 
-/// Most RK4 substeps one call may take: a bound on the work of one communication step, so that
-/// an absurd step size (say 1e7 s) is refused at once instead of hanging the host for hours.
-/// 10⁸ substeps are 1000 s of beam time at the default `h_int` = 10 µs, about a minute of
-/// computation for the 6-link beam; a master wanting more takes several steps.
-pub const MAX_INTERVAL_SUBSTEPS: u64 = 100_000_000;
+/// Most work one advance may take, in RK4 substeps times nodes `N + 1` (the O(N) chain's cost
+/// per substep is proportional to `N + 1`): 2^28 ≈ 2.7e8, the one bound on the work of a
+/// communication step for every caller (FMI 2.0, FMI 3.0, the C API, [`Simulation::advance_to`]
+/// itself). Measured through FMPy on the 2-core build machine, a substep costs about 1.3 µs at
+/// N = 6 and 14 µs at N = 50 (≈ 0.2-0.3 µs per node), so the bound is about a minute of
+/// computation: an interval of up to ~380 s at N = 6 and h_int = 1e-5 s. An absurd interval
+/// (1e7 s: 1e12 substeps, days) is refused at once ([`StepError::TooMuchWork`]) instead of hanging
+/// the host.
+pub const MAX_STEP_WORK: u64 = 1 << 28;
 
 /// Why a simulation could not be set up.
 #[derive(Clone, Debug, PartialEq)]
@@ -470,12 +479,24 @@ impl From<StaticsError> for InitError {
 pub enum StepError {
     /// A held input is not finite.
     NonFiniteInput(&'static str, f64),
-    /// The end time is not after the current time, or not finite, or too far away.
+    /// The end time is not after the current time, or not finite.
     BadInterval {
         /// Current time (s).
         t: f64,
         /// Requested end time (s).
         t_end: f64,
+    },
+    /// The interval would take more than [`MAX_STEP_WORK`] node-substeps; refused before any
+    /// work, the state untouched. The message names the largest interval allowed.
+    TooMuchWork {
+        /// Requested interval (s).
+        interval: f64,
+        /// RK4 substeps it would take.
+        substeps: u64,
+        /// Nodes `N + 1` of the beam.
+        nodes: u64,
+        /// Largest substep `h_int` (s).
+        h_int: f64,
     },
     /// The state became non-finite or left the model's meaningful range.
     Diverged {
@@ -493,7 +514,20 @@ impl fmt::Display for StepError {
             StepError::BadInterval { t, t_end } => write!(
                 f,
                 "cannot advance from t = {t} s to t = {t_end} s: the end must be finite and \
-                 after the current time, within {MAX_INTERVAL_SUBSTEPS} substeps"
+                 after the current time"
+            ),
+            StepError::TooMuchWork {
+                interval,
+                substeps,
+                nodes,
+                h_int,
+            } => write!(
+                f,
+                "an interval of {interval:e} s needs {substeps} RK4 substeps of at most h_int = \
+                 {h_int:e} s; with N + 1 = {nodes} nodes that is more than the {MAX_STEP_WORK} \
+                 node-substeps one step may take (about a minute; the host would hang): use \
+                 intervals of at most {:.3e} s",
+                max_interval(*nodes, *h_int)
             ),
             StepError::Diverged {
                 t_last_good,
@@ -644,22 +678,31 @@ impl Simulation {
     }
 
     /// Advances to `t_end` (s) in `ceil((t_end − t)/h_int − ε)` equal RK4 substeps; returns the
-    /// number of substeps. On failure the state and time are those of the call's start.
+    /// number of substeps. An interval that is not positive and finite, or that needs more than
+    /// [`MAX_STEP_WORK`] node-substeps, is refused before the inputs are checked. On failure the
+    /// state and time are those of the call's start.
     pub fn advance_to(&mut self, t_end: f64) -> Result<u64, StepError> {
+        // the interval first, so that a refused interval is refused whatever the inputs
+        let t0 = self.time;
+        let interval = t_end - t0;
+        if !(interval.is_finite() && interval > 0.0) {
+            return Err(StepError::BadInterval { t: t0, t_end });
+        }
+        let h_int = self.params.h_int;
+        let n_sub = substeps(interval, h_int);
+        let nodes = self.params.n as u64 + 1;
+        if n_sub.saturating_mul(nodes) > MAX_STEP_WORK {
+            return Err(StepError::TooMuchWork {
+                interval,
+                substeps: n_sub,
+                nodes,
+                h_int,
+            });
+        }
         for (name, v) in input_values(self.loads) {
             if !v.is_finite() {
                 return Err(StepError::NonFiniteInput(name, v));
             }
-        }
-        let t0 = self.time;
-        let interval = t_end - t0;
-        let bad = StepError::BadInterval { t: t0, t_end };
-        if !(interval.is_finite() && interval > 0.0) {
-            return Err(bad);
-        }
-        let n_sub = substeps(interval, self.params.h_int);
-        if n_sub > MAX_INTERVAL_SUBSTEPS {
-            return Err(bad);
         }
         let h = interval / n_sub as f64;
         self.x_start.copy_from_slice(&self.x);

@@ -31,7 +31,7 @@ pub const N_JOINTS_VR: u32 = 1000;
 /// `g = 0` (MODEL.md's gravity bends a beam of ~1000 links beyond the small-angle model): at
 /// N = 10^6, 227 MB resident, setting `N` 16 s (the defaults' RK4 stability analysis), leaving
 /// Initialization Mode 31 s, one step of 1e-7 s 32 s; at N = 10^5, 55 MB, 2 s, 2 s, 0.2 s. A
-/// step beyond [`crate::fmi::component::MAX_STEP_WORK`] (about a minute) is refused with the
+/// step beyond [`crate::integrate::MAX_STEP_WORK`] (about a minute) is refused with the
 /// largest step that fits, so no N makes the host hang; beyond 10^6 the start alone would
 /// approach minutes.
 pub const MAX_FMI3_LINKS: usize = MAX_LINKS;

@@ -4,7 +4,7 @@
 mod fmi_support;
 
 use fmi_support::{bits, Fmu};
-use sstruct::fmi::component::MAX_STEP_WORK;
+use sstruct::integrate::MAX_STEP_WORK;
 use sstruct::fmi::functions::*;
 use sstruct::fmi::types::*;
 use sstruct::instance::Instance;

@@ -4,7 +4,7 @@
 mod model_support;
 
 use model_support::SplitMix64;
-use sstruct::integrate::{InitError, StepError, MAX_INTERVAL_SUBSTEPS};
+use sstruct::integrate::{InitError, StepError, MAX_STEP_WORK};
 use sstruct::model::params::{ParamError, Rule, MAX_LINKS, RULES};
 use sstruct::{Loads, Params, Simulation};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -242,12 +242,17 @@ fn absurd_parameters_never_panic() {
                     // 1e-4 s, but never more than 1e5 substeps of work where the call is allowed
                     // (h_int = 1e-12 would be 1e8 substeps, minutes); a refused count stays
                     let h = sim.params().h_int;
-                    let allowed = 1e-4 / h <= MAX_INTERVAL_SUBSTEPS as f64;
+                    let nodes = sim.params().n as f64 + 1.0;
+                    let allowed = 1e-4 / h * nodes <= MAX_STEP_WORK as f64;
                     let t_end = if allowed { 1e-4f64.min(1e5 * h) } else { 1e-4 };
                     match sim.advance_to(t_end) {
                         // a tiny h_int can make 1e-4 s more substeps than one call may take
-                        Ok(_) | Err(StepError::Diverged { .. } | StepError::BadInterval { .. }) => {
-                        }
+                        Ok(_)
+                        | Err(
+                            StepError::Diverged { .. }
+                            | StepError::BadInterval { .. }
+                            | StepError::TooMuchWork { .. },
+                        ) => {}
                         Err(other) => panic!("unexpected {other:?}"),
                     }
                     let _ = sim.outputs();

@@ -21,7 +21,6 @@ use status::published;
 pub use status::{Fail, SstructStatus};
 
 use crate::instance::Instance;
-use crate::integrate::{substeps, MAX_INTERVAL_SUBSTEPS};
 use crate::model::chain::Chain;
 use crate::model::params::MAX_LINKS;
 use crate::model::statics;
@@ -134,7 +133,9 @@ pub unsafe extern "C" fn sstruct_initialize(m: *mut SstructModel) -> c_int {
 }
 
 /// Advances the model by `dt` (s) with the inputs as set held, in `ceil(dt/h_int)` equal RK4
-/// substeps of at most `h_int`. `dt` must be finite and > 0 (`SSTRUCT_ERR_INVALID_VALUE`); the
+/// substeps of at most `h_int`. `dt` must be finite and > 0, and take at most 2^28 substeps times
+/// `N + 1` nodes, about a minute of work (`SSTRUCT_ERR_INVALID_VALUE`, the message naming the
+/// longest `dt` allowed); the
 /// model must be initialised (`SSTRUCT_ERR_NOT_INITIALIZED`). On divergence
 /// (`SSTRUCT_ERR_STEP_FAILED`) the state and time are those before the call, and so after any
 /// failure the getters return the values of that last good state (inputs are always finite:
@@ -155,7 +156,6 @@ pub unsafe extern "C" fn sstruct_step(m: *mut SstructModel, dt: f64) -> c_int {
                 ));
             }
             let t = model.inst.time();
-            check_interval(&model.inst, dt)?;
             model.inst.advance(t, t + dt)?;
             Ok(())
         })
@@ -180,7 +180,6 @@ pub unsafe extern "C" fn sstruct_step_to(m: *mut SstructModel, t_end: f64) -> c_
                     format!("t_end = {t_end} s must be finite and after the current time {t} s"),
                 ));
             }
-            check_interval(&model.inst, t_end - t)?;
             model.inst.advance(t, t_end)?;
             Ok(())
         })
@@ -639,22 +638,6 @@ fn require_initialized(inst: &Instance) -> Result<(), Fail> {
             "the model is not initialised: call sstruct_initialize first",
         ))
     }
-}
-
-/// Refuses an interval (s) that would take more than [`MAX_INTERVAL_SUBSTEPS`] RK4 substeps,
-/// a bound on the work of one call.
-fn check_interval(inst: &Instance, interval: f64) -> Result<(), Fail> {
-    let h_int = inst.params().h_int;
-    if substeps(interval, h_int) > MAX_INTERVAL_SUBSTEPS {
-        return Err(Fail::new(
-            SSTRUCT_ERR_INVALID_VALUE,
-            format!(
-                "an interval of {interval:e} s would take more than {MAX_INTERVAL_SUBSTEPS} \
-                 substeps of h_int = {h_int:e} s"
-            ),
-        ));
-    }
-    Ok(())
 }
 
 /// The family named `base` (no index).

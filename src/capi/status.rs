@@ -112,7 +112,9 @@ impl From<StepError> for Fail {
     fn from(e: StepError) -> Fail {
         let status = match &e {
             StepError::Diverged { .. } => SstructStatus::SSTRUCT_ERR_STEP_FAILED,
-            StepError::NonFiniteInput(..) | StepError::BadInterval { .. } => {
+            StepError::NonFiniteInput(..)
+            | StepError::BadInterval { .. }
+            | StepError::TooMuchWork { .. } => {
                 SstructStatus::SSTRUCT_ERR_INVALID_VALUE
             }
         };

@@ -9,7 +9,7 @@ use super::machine::FmiState;
 use super::resource;
 use crate::description;
 use crate::instance::Instance;
-use crate::integrate::{substeps, StepError};
+use crate::integrate::StepError;
 use crate::model::params::{Params, DEFAULT_LINKS};
 use crate::variables::{Causality, Initial, VarType, Variability, Variable};
 
@@ -34,14 +34,6 @@ pub type CallResult<T = Outcome> = Result<T, String>;
 pub const TIME_RTOL: f64 = 1e-9;
 /// Absolute tolerance on times (s), for times near 0.
 pub const TIME_ATOL: f64 = 1e-12;
-
-/// Most work one `fmi2DoStep` may take, in RK4 substeps times nodes `N + 1` (the O(N) chain's
-/// cost per substep is proportional to `N + 1`): 2^28 ≈ 2.7e8. Measured through FMPy on the
-/// 2-core build machine, a substep costs about 1.3 µs at N = 6 and 14 µs at N = 50 (≈ 0.2-0.3
-/// µs per node), so the bound is about a minute of computation: a step of up to ~380 s at N = 6
-/// and h_int = 1e-5 s. A master's absurd step (1e7 s: 1e12 substeps, days) is refused instead
-/// of hanging the host.
-pub const MAX_STEP_WORK: u64 = 1 << 28;
 
 /// Whether two times (s) are the same communication point up to [`TIME_RTOL`], [`TIME_ATOL`].
 pub fn same_time(a: f64, b: f64) -> bool {
@@ -116,15 +108,15 @@ pub enum Stepped {
     },
 }
 
-/// One communication step of `inst` (`n` links, experiment `experiment`) from the master's `t`
+/// One communication step of `inst` (experiment `experiment`) from the master's `t`
 /// (s) over `h` (s), shared by `fmi2DoStep` and `fmi3DoStep`: `t` must match the beam's time up
-/// to [`same_time`] (then the beam re-anchors to it), `h` must be positive and finite, the work
-/// at most [`MAX_STEP_WORK`], and `t + h` must not pass a defined stop time. A non-finite input
+/// to [`same_time`] (then the beam re-anchors to it), `h` must be positive and finite, `t + h`
+/// must not pass a defined stop time, and the work must be at most
+/// [`crate::integrate::MAX_STEP_WORK`] (the one check, [`Instance::advance`]'s). A non-finite input
 /// or a diverging state gives [`Stepped::Discarded`] with the beam left at the last good time;
 /// `last_time` names how the importer reads that time (`fmi2LastSuccessfulTime`, ...).
 pub fn step(
     inst: &mut Instance,
-    n: usize,
     experiment: &Experiment,
     t: f64,
     h: f64,
@@ -139,18 +131,6 @@ pub fn step(
     if !(h.is_finite() && h > 0.0) {
         return Err(format!(
             "communicationStepSize = {h} s must be positive and finite"
-        ));
-    }
-    let h_int = inst.params().h_int;
-    let n_sub = substeps(h, h_int);
-    let nodes = n as u64 + 1;
-    if n_sub.saturating_mul(nodes) > MAX_STEP_WORK {
-        return Err(format!(
-            "communicationStepSize = {h} s needs {n_sub} RK4 substeps of at most h_int = \
-             {h_int} s; with N + 1 = {nodes} nodes that is more than the {MAX_STEP_WORK} \
-             node-substeps one step may take (about a minute; the host would hang): use \
-             communication steps of at most {:.3e} s",
-            (MAX_STEP_WORK / nodes) as f64 * h_int
         ));
     }
     let t_end = t + h;
@@ -180,6 +160,9 @@ pub fn step(
                  t = {t_last_good} s ({last_time})"
             ),
         }),
+        Err(e @ StepError::TooMuchWork { .. }) => {
+            Err(format!("communicationStepSize = {h} s is too long: {e}"))
+        }
         Err(e @ StepError::BadInterval { .. }) => Err(e.to_string()),
     }
 }
@@ -439,7 +422,6 @@ impl Component {
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult {
         let stepped = step(
             &mut self.inst,
-            self.n,
             &self.experiment,
             t,
             h,

@@ -377,7 +377,6 @@ impl Component3 {
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult<(Outcome, f64)> {
         let stepped = step(
             &mut self.inst,
-            self.n,
             &self.experiment,
             t,
             h,
