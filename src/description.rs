@@ -9,6 +9,7 @@
 //! feedthrough (and so `ModelStructure`). The output is deterministic: no date, no host name, no
 //! hash-map order, so the same `N` always gives the same bytes and the same GUID.
 
+use crate::log_categories::{Category, FmiVersion};
 use crate::model::params::Params;
 use crate::variables::{Causality, Family, Initial, Table, Unit, VarType, Variability, Variable};
 use quick_xml::events::{BytesDecl, Event};
@@ -29,10 +30,6 @@ pub const RESOURCE_FILE: &str = "sstruct.cfg";
 
 /// The FMU's `modelIdentifier`: the binary is `binaries/<platform>/sstruct.so`.
 pub const MODEL_IDENTIFIER: &str = "sstruct";
-
-/// Log categories declared in `LogCategories`, `(name, description)`: the FMI layer's list,
-/// so that the XML names exactly the categories it logs under.
-pub use crate::fmi::LOG_CATEGORIES;
 
 /// `DefaultExperiment` `(startTime, stopTime, stepSize)` in s.
 pub const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 1.0, 1e-3);
@@ -343,7 +340,7 @@ fn write_description<W: Write>(n: usize, guid: Option<&str>, out: W) -> io::Resu
             write_cosimulation(w)?;
             write_units(w, &table)?;
             write_types(w, &table)?;
-            write_log_categories(w)?;
+            write_log_categories(w, FmiVersion::Fmi2)?;
             write_default_experiment(w)?;
             write_variables(w, &table, &defaults)?;
             write_structure(w, &table)
@@ -436,12 +433,14 @@ fn write_types<W: Write>(w: &mut Writer<W>, table: &Table) -> io::Result<()> {
     Ok(())
 }
 
-fn write_log_categories<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
+/// `LogCategories`: every [`Category`], described with the function names of FMI version `v`
+/// (both descriptions write it).
+pub(crate) fn write_log_categories<W: Write>(w: &mut Writer<W>, v: FmiVersion) -> io::Result<()> {
     w.create_element("LogCategories").write_inner_content(|w| {
-        for (name, description) in LOG_CATEGORIES {
+        for c in Category::ALL {
             w.create_element("Category")
-                .with_attribute(("name", *name))
-                .with_attribute(("description", *description))
+                .with_attribute(("name", c.name()))
+                .with_attribute(("description", c.description(v).as_str()))
                 .write_empty()?;
         }
         Ok(())

@@ -10,9 +10,10 @@
 //! initial unknowns.
 
 use crate::description::{
-    format_guid, units_used, write_default_experiment, write_units, Fnv1a128, MODEL_IDENTIFIER,
+    format_guid, units_used, write_default_experiment, write_log_categories, write_units, Fnv1a128,
+    MODEL_IDENTIFIER,
 };
-use crate::fmi::LOG_CATEGORIES;
+use crate::log_categories::FmiVersion;
 use crate::model::params::{Params, DEFAULT_LINKS};
 use crate::variables::{start_value, Table, Var, VarType};
 use crate::variables3::{self as v3, Variable3, MAX_FMI3_LINKS};
@@ -128,7 +129,7 @@ fn write_description<W: Write>(token: Option<&str>, out: W) -> io::Result<W> {
             write_cosimulation(w)?;
             write_units(w, &table)?;
             write_types(w, &table)?;
-            write_log_categories(w)?;
+            write_log_categories(w, FmiVersion::Fmi3)?;
             write_default_experiment(w)?;
             write_variables(w)?;
             write_structure(w)
@@ -185,21 +186,6 @@ fn write_types<W: Write>(w: &mut Writer<W>, table: &Table) -> io::Result<()> {
             }
             Ok(())
         })?;
-    Ok(())
-}
-
-fn write_log_categories<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
-    w.create_element("LogCategories").write_inner_content(|w| {
-        for (name, description) in LOG_CATEGORIES {
-            // the FMI 2.0 list, with the FMI 3.0 function names
-            let description = description.replace("fmi2", "fmi3");
-            w.create_element("Category")
-                .with_attribute(("name", *name))
-                .with_attribute(("description", description.as_str()))
-                .write_empty()?;
-        }
-        Ok(())
-    })?;
     Ok(())
 }
 

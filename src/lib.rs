@@ -10,6 +10,8 @@
 //! - [`integrate`]: RK4 and the [`integrate::Simulation`] that owns a beam's state and time.
 //! - [`variables`]: the one table of variables (names, value references, units, descriptions).
 //! - [`instance`]: a beam behind that table, read and written by variable.
+//! - [`log_categories`]: the log categories both model descriptions declare and the FMI logger
+//!   files its messages under.
 //! - [`description`]: the generated `modelDescription.xml` and its GUID.
 //! - [`variables3`]: the FMI 3.0 view of that table (one array variable per family, `N`
 //!   structural).
@@ -29,6 +31,7 @@ pub mod fmi;
 pub mod fmi3;
 pub mod instance;
 pub mod integrate;
+pub mod log_categories;
 pub mod model;
 pub mod package;
 pub mod variables;

@@ -10,7 +10,7 @@ use fmi_support::{bits, Fmu};
 use sstruct::description;
 use sstruct::fmi::functions::*;
 use sstruct::fmi::types::*;
-use sstruct::fmi::LOG_CATEGORIES;
+use sstruct::log_categories::Category;
 use std::collections::BTreeMap;
 use std::ptr;
 
@@ -150,7 +150,7 @@ fn declared_log_categories_are_the_ones_logged_under() {
         .all("Category")
         .map(|c| c.attr("name").unwrap().to_string())
         .collect();
-    let ours: Vec<String> = LOG_CATEGORIES.iter().map(|c| c.0.to_string()).collect();
+    let ours: Vec<String> = Category::ALL.iter().map(|c| c.name().to_string()).collect();
     assert_eq!(declared, ours);
     // and what the instance actually sends is among them
     let fmu = Fmu::with_logging(2, true);

@@ -4,10 +4,10 @@
 mod fmi_support;
 
 use fmi_support::{bits, Fmu};
-use sstruct::integrate::MAX_STEP_WORK;
 use sstruct::fmi::functions::*;
 use sstruct::fmi::types::*;
 use sstruct::instance::Instance;
+use sstruct::integrate::MAX_STEP_WORK;
 use std::ffi::CStr;
 
 #[test]

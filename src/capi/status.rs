@@ -114,9 +114,7 @@ impl From<StepError> for Fail {
             StepError::Diverged { .. } => SstructStatus::SSTRUCT_ERR_STEP_FAILED,
             StepError::NonFiniteInput(..)
             | StepError::BadInterval { .. }
-            | StepError::TooMuchWork { .. } => {
-                SstructStatus::SSTRUCT_ERR_INVALID_VALUE
-            }
+            | StepError::TooMuchWork { .. } => SstructStatus::SSTRUCT_ERR_INVALID_VALUE,
         };
         Fail::new(status, e.to_string())
     }

@@ -15,7 +15,7 @@
 #![allow(clippy::missing_safety_doc)]
 
 use super::component::{CallResult, Component, Outcome, COMPONENT_MAGIC};
-use super::log::{Category, Logger, LOG_CATEGORIES};
+use super::log::{Category, Logger};
 use super::machine::{self as m, FmiState, Func};
 use super::state::{self, MachineState, Snapshot};
 use super::types::*;
@@ -311,11 +311,10 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
             if unknown.is_empty() {
                 Ok(Outcome::Ok)
             } else {
-                let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
                 Ok(Outcome::Warning(format!(
                     "unknown log categories ignored: {}; this FMU has {}",
                     unknown.join(", "),
-                    known.join(", ")
+                    Category::names()
                 )))
             }
         },

@@ -14,79 +14,21 @@
 use super::types::{
     fmi2CallbackFunctions, fmi2Discard, fmi2Error, fmi2Fatal, fmi2OK, fmi2Status, fmi2Warning,
 };
+pub use crate::log_categories::Category;
 use std::ffi::{CStr, CString};
 use std::os::raw::{c_char, c_int, c_void};
-
-/// The log categories declared in `modelDescription.xml` (`LogCategories`), name and
-/// description, in the order [`Category`] numbers them. The packager writes them from here
-/// (`description::LOG_CATEGORIES` re-exports this list).
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logStatusError",
-        "Calls that return fmi2Error or fmi2Fatal, with the reason",
-    ),
-    (
-        "logStatusWarning",
-        "Calls that return fmi2Warning or fmi2Discard, with the reason",
-    ),
-    ("logCalls", "Every fmi2 function call with its arguments"),
-    ("logAll", "All of the above"),
-];
 
 /// Longest message text (bytes, before `%` is doubled) sent to the logger; longer ones are cut
 /// at a character boundary. Doubled, it stays under the 2048-byte buffer of FMPy's proxy.
 pub const MAX_MESSAGE_BYTES: usize = 1000;
 
-/// A log category, indexing [`LOG_CATEGORIES`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Category {
-    /// `logStatusError`: fmi2Error and fmi2Fatal.
-    Error = 0,
-    /// `logStatusWarning`: fmi2Warning and fmi2Discard.
-    Warning = 1,
-    /// `logCalls`.
-    Calls = 2,
-    /// `logAll`.
-    All = 3,
-}
-
-impl Category {
-    /// Every category, in [`LOG_CATEGORIES`] order.
-    pub const ALL: [Category; 4] = [
-        Category::Error,
-        Category::Warning,
-        Category::Calls,
-        Category::All,
-    ];
-
-    /// The category's name as declared in the model description.
-    pub fn name(self) -> &'static str {
-        LOG_CATEGORIES[self as usize].0
-    }
-
-    /// The name as a C string, for the logger.
-    fn c_name(self) -> &'static CStr {
-        match self {
-            Category::Error => c"logStatusError",
-            Category::Warning => c"logStatusWarning",
-            Category::Calls => c"logCalls",
-            Category::All => c"logAll",
-        }
-    }
-
-    /// The category reporting a returned `status` (`logCalls` for OK).
-    #[allow(non_upper_case_globals)] // the C names of the FMI headers
-    pub fn of_status(status: fmi2Status) -> Category {
-        match status {
-            fmi2Warning | fmi2Discard => Category::Warning,
-            fmi2Error | fmi2Fatal => Category::Error,
-            _ => Category::Calls,
-        }
-    }
-
-    /// The category named `name`, if any.
-    pub fn from_name(name: &str) -> Option<Category> {
-        Category::ALL.into_iter().find(|c| c.name() == name)
+/// The category reporting a returned `status` (`logCalls` for OK).
+#[allow(non_upper_case_globals)] // the C names of the FMI headers
+pub fn category_of_status(status: fmi2Status) -> Category {
+    match status {
+        fmi2Warning | fmi2Discard => Category::Warning,
+        fmi2Error | fmi2Fatal => Category::Error,
+        _ => Category::Calls,
     }
 }
 
@@ -183,9 +125,9 @@ impl Logger {
         }
     }
 
-    /// Sends `message` with `status` in the category of that status ([`Category::of_status`]).
+    /// Sends `message` with `status` in the category of that status ([`category_of_status`]).
     pub fn status(&self, status: fmi2Status, message: &str) {
-        self.log(status, Category::of_status(status), message);
+        self.log(status, category_of_status(status), message);
     }
 
     /// Sends a `logCalls` message, built only when it would be sent.
@@ -275,15 +217,6 @@ fn cut(message: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn c_names_match_the_declared_table() {
-        assert_eq!(Category::ALL.len(), LOG_CATEGORIES.len());
-        for c in Category::ALL {
-            assert_eq!(c.c_name().to_str().unwrap(), c.name());
-            assert_eq!(Category::from_name(c.name()), Some(c));
-        }
-    }
 
     #[test]
     fn messages_are_capped_and_percent_safe() {

@@ -6,7 +6,7 @@
 //! - [`machine`]: the states and, per function, where it may be called.
 //! - [`component`]: one FMU instance and its safe methods.
 //! - [`state`]: FMU state snapshots and their byte format.
-//! - [`log`]: the logger copy, log categories ([`log::LOG_CATEGORIES`]) and message formatting.
+//! - [`log`]: the logger copy, message formatting and filtering by category.
 //! - [`resource`]: `fmuResourceLocation` and the `resources/sstruct.cfg` file.
 //!
 //! No global mutable state, no thread-locals: the library may be unloaded after every
@@ -19,5 +19,3 @@ pub mod machine;
 pub mod resource;
 pub mod state;
 pub mod types;
-
-pub use log::LOG_CATEGORIES;

@@ -375,13 +375,7 @@ impl Component3 {
     /// StepFailed state): the master may roll back with `fmi3SetFMUState`, retry from that
     /// time, or terminate.
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult<(Outcome, f64)> {
-        let stepped = step(
-            &mut self.inst,
-            &self.experiment,
-            t,
-            h,
-            "lastSuccessfulTime",
-        )?;
+        let stepped = step(&mut self.inst, &self.experiment, t, h, "lastSuccessfulTime")?;
         match stepped {
             Stepped::Completed => {
                 self.last_successful_time = t + h;

@@ -24,7 +24,7 @@ use crate::fmi::functions::{
     free_snapshot, guarded, opt_str, out, panic_text, shown, slice, slice_mut, snapshot, store,
     unsupported, write_serialized, Guarded,
 };
-use crate::fmi::log::{Category, Logger, Sink, LOG_CATEGORIES};
+use crate::fmi::log::{Category, Logger, Sink};
 use crate::fmi::state;
 use crate::variables3::Type3;
 use std::os::raw::c_char;
@@ -119,11 +119,10 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
             if unknown.is_empty() {
                 Ok(Outcome::Ok)
             } else {
-                let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
                 Ok(Outcome::Warning(format!(
                     "unknown log categories ignored: {}; this FMU has {}",
                     unknown.join(", "),
-                    known.join(", ")
+                    Category::names()
                 )))
             }
         },
