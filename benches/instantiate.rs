@@ -6,8 +6,8 @@
 //! importer makes. Each size is timed over many repetitions; min and median are reported.
 
 use sstruct::description;
-use sstruct::fmi::functions::{fmi2FreeInstance, fmi2Instantiate};
-use sstruct::fmi::types::{fmi2CallbackFunctions, fmi2CoSimulation, fmi2False};
+use sstruct::fmi2::functions::{fmi2FreeInstance, fmi2Instantiate};
+use sstruct::fmi2::types::{fmi2CallbackFunctions, fmi2CoSimulation, fmi2False};
 use sstruct::package;
 use std::ffi::CString;
 use std::time::{Duration, Instant};

@@ -16,9 +16,11 @@
 //! - [`variables3`]: the FMI 3.0 view of that table (one array variable per family, `N`
 //!   structural).
 //! - [`description3`]: the FMI 3.0 `modelDescription.xml` and its instantiation token.
-//! - [`fmi`]: the FMI 2.0 Co-Simulation C ABI, state machine and FMU state.
-//! - [`fmi3`]: the FMI 3.0 Co-Simulation C ABI and state machine, sharing [`fmi`]'s logger, FMU
-//!   state format and entry-point shape.
+//! - [`fmi`]: the version-neutral FMI core: the shape of a state machine and of every entry
+//!   point, the instance session (experiment, step, variable reads, FMU state), the logger, the
+//!   FMU-state format.
+//! - [`fmi2`]: the FMI 2.0 Co-Simulation face: C types, exported `fmi2*` functions, states.
+//! - [`fmi3`]: the FMI 3.0 Co-Simulation face: C types, exported `fmi3*` functions, states.
 //! - [`capi`]: the native C API.
 //! - [`package`]: the `.fmu` archive.
 
@@ -28,6 +30,7 @@ pub mod capi;
 pub mod description;
 pub mod description3;
 pub mod fmi;
+pub mod fmi2;
 pub mod fmi3;
 pub mod instance;
 pub mod integrate;

@@ -8,8 +8,8 @@ mod xml;
 
 use fmi_support::{bits, Fmu};
 use sstruct::description;
-use sstruct::fmi::functions::*;
-use sstruct::fmi::types::*;
+use sstruct::fmi2::functions::*;
+use sstruct::fmi2::types::*;
 use sstruct::log_categories::Category;
 use std::collections::BTreeMap;
 use std::ptr;

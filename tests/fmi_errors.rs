@@ -6,8 +6,8 @@ mod fmi_support;
 
 use fmi_support::{bits, Fmu, Importer, Resources};
 use sstruct::description;
-use sstruct::fmi::functions::*;
-use sstruct::fmi::types::*;
+use sstruct::fmi2::functions::*;
+use sstruct::fmi2::types::*;
 use std::os::raw::c_int;
 use std::ptr;
 

@@ -4,8 +4,8 @@
 mod fmi_support;
 
 use fmi_support::{bits, Fmu};
-use sstruct::fmi::functions::*;
-use sstruct::fmi::types::*;
+use sstruct::fmi2::functions::*;
+use sstruct::fmi2::types::*;
 use sstruct::instance::Instance;
 use sstruct::integrate::MAX_STEP_WORK;
 use std::ffi::CStr;

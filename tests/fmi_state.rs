@@ -5,9 +5,9 @@
 mod fmi_support;
 
 use fmi_support::{bits, Fmu};
-use sstruct::fmi::functions::*;
 use sstruct::fmi::state::fnv1a64;
-use sstruct::fmi::types::*;
+use sstruct::fmi2::functions::*;
+use sstruct::fmi2::types::*;
 use std::ptr;
 
 /// Steps `k` times by `h` from the FMU's time with a varying tip load; all Real values after

@@ -352,7 +352,7 @@ fn the_archive_has_the_fmi_layout_and_the_generated_contents() {
         // its guid attribute taken out again, as the GUID is defined), the build id this
         // build's, the substep the defaults' own
         let cfg = String::from_utf8(read(&mut zip, "resources/sstruct.cfg")).unwrap();
-        let stamp = sstruct::fmi::resource::parse(&cfg).unwrap().stamp.unwrap();
+        let stamp = sstruct::fmi2::resource::parse(&cfg).unwrap().stamp.unwrap();
         let packaged = String::from_utf8(xml.clone()).unwrap();
         let attribute = format!(" guid=\"{}\"", stamp.guid);
         assert_eq!(packaged.matches(&attribute).count(), 1, "{attribute}");

@@ -11,9 +11,7 @@
 //! fatal) always; a `logCalls` message only with debug logging on and `logCalls` (or `logAll`)
 //! enabled, or no category list given.
 
-use super::types::{
-    fmi2CallbackFunctions, fmi2Discard, fmi2Error, fmi2Fatal, fmi2OK, fmi2Status, fmi2Warning,
-};
+use super::{Status, DISCARD, ERROR, FATAL, OK, WARNING};
 pub use crate::log_categories::Category;
 use std::ffi::{CStr, CString};
 use std::os::raw::{c_char, c_int, c_void};
@@ -23,21 +21,26 @@ use std::os::raw::{c_char, c_int, c_void};
 pub const MAX_MESSAGE_BYTES: usize = 1000;
 
 /// The category reporting a returned `status` (`logCalls` for OK).
-#[allow(non_upper_case_globals)] // the C names of the FMI headers
-pub fn category_of_status(status: fmi2Status) -> Category {
+pub fn category_of_status(status: Status) -> Category {
     match status {
-        fmi2Warning | fmi2Discard => Category::Warning,
-        fmi2Error | fmi2Fatal => Category::Error,
+        WARNING | DISCARD => Category::Warning,
+        ERROR | FATAL => Category::Error,
         _ => Category::Calls,
     }
 }
 
-/// Where messages go: FMI 2.0's C-variadic logger (in a copy of the callback struct), or FMI
+/// Where messages go: FMI 2.0's C-variadic logger (copied from the callback struct), or FMI
 /// 3.0's `fmi3LogMessageCallback`, which takes the text as it is and no instance name.
 #[derive(Clone, Copy, Debug)]
 pub enum Sink {
-    /// FMI 2.0: `fmi2CallbackFunctions` copied by value at `fmi2Instantiate`.
-    Fmi2(fmi2CallbackFunctions),
+    /// FMI 2.0: the `logger` and `componentEnvironment` of the `fmi2CallbackFunctions` given to
+    /// `fmi2Instantiate`, copied by value.
+    Fmi2 {
+        /// The importer's pointer, passed back unchanged.
+        environment: *mut c_void,
+        /// `fmi2CallbackLogger`; `None` (NULL): log nowhere.
+        logger: Fmi2Logger,
+    },
     /// FMI 3.0: the `instanceEnvironment` and the `logMessage` callback of
     /// `fmi3InstantiateCoSimulation`.
     Fmi3 {
@@ -47,6 +50,19 @@ pub enum Sink {
         log_message: Fmi3LogMessage,
     },
 }
+
+/// FMI 2.0's `fmi2CallbackLogger` (`fmi2FunctionTypes.h`): environment, instance name, status,
+/// category, then a printf format and its arguments.
+pub type Fmi2Logger = Option<
+    unsafe extern "C" fn(
+        component_environment: *mut c_void,
+        instance_name: *const c_char,
+        status: c_int,
+        category: *const c_char,
+        message: *const c_char,
+        ...
+    ),
+>;
 
 /// FMI 3.0's `fmi3LogMessageCallback` (`fmi3FunctionTypes.h`): environment, status, category,
 /// message; not variadic, so the message is not a format.
@@ -71,13 +87,8 @@ pub struct Logger {
 }
 
 impl Logger {
-    /// A logger over a copy of `callbacks` (`None` or a NULL logger: log nowhere), for the
-    /// instance `instance_name`, with debug logging `debug` and every category enabled.
-    pub fn new(callbacks: Option<fmi2CallbackFunctions>, instance_name: &str, debug: bool) -> Self {
-        Logger::with_sink(callbacks.map(Sink::Fmi2), instance_name, debug)
-    }
-
-    /// A logger sending to `sink` (`None`: nowhere), otherwise as [`Logger::new`].
+    /// A logger sending to `sink` (`None`: nowhere), for the instance `instance_name`, with
+    /// debug logging `debug` and every category enabled.
     pub fn with_sink(sink: Option<Sink>, instance_name: &str, debug: bool) -> Self {
         Logger {
             sink,
@@ -97,7 +108,7 @@ impl Logger {
         self.debug
     }
 
-    /// `fmi2SetDebugLogging`: switches debug logging and enables `categories` (all when
+    /// `fmi2SetDebugLogging`, `fmi3SetDebugLogging`: switches debug logging and enables `categories` (all when
     /// empty). Returns the names that are not categories of this FMU (they are ignored).
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Vec<String> {
         self.debug = on;
@@ -126,26 +137,29 @@ impl Logger {
     }
 
     /// Sends `message` with `status` in the category of that status ([`category_of_status`]).
-    pub fn status(&self, status: fmi2Status, message: &str) {
+    pub fn status(&self, status: Status, message: &str) {
         self.log(status, category_of_status(status), message);
     }
 
     /// Sends a `logCalls` message, built only when it would be sent.
     pub fn call(&self, message: impl FnOnce() -> String) {
         if self.wants(Category::Calls) {
-            self.log(fmi2OK, Category::Calls, &message());
+            self.log(OK, Category::Calls, &message());
         }
     }
 
     /// Sends `message` if category `c` is wanted and a logger was given.
-    pub fn log(&self, status: fmi2Status, c: Category, message: &str) {
+    pub fn log(&self, status: Status, c: Category, message: &str) {
         if !self.wants(c) {
             return;
         }
         match self.sink {
             None => {}
-            Some(Sink::Fmi2(cb)) => {
-                let Some(logger) = cb.logger else { return };
+            Some(Sink::Fmi2 {
+                environment,
+                logger,
+            }) => {
+                let Some(logger) = logger else { return };
                 let text = printf_safe(message);
                 // SAFETY: the importer promised a valid logger for the instance's lifetime;
                 // every pointer passed is a NUL-terminated string that outlives the call, and
@@ -153,7 +167,7 @@ impl Logger {
                 // argument is read.
                 unsafe {
                     logger(
-                        cb.componentEnvironment,
+                        environment,
                         self.instance_name.as_ptr(),
                         status,
                         c.c_name().as_ptr(),
@@ -234,7 +248,7 @@ mod tests {
 
     #[test]
     fn call_logging_follows_the_debug_switch_and_categories() {
-        let mut l = Logger::new(None, "x", false);
+        let mut l = Logger::with_sink(None, "x", false);
         assert!(!l.wants(Category::Calls) && l.wants(Category::Error));
         assert!(l.set_debug_logging(true, &[]).is_empty());
         assert!(l.wants(Category::Calls));

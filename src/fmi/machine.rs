@@ -1,180 +1,102 @@
-//! The FMI 2.0 Co-Simulation state machine: the states of an instance and, for every function,
-//! the set of states in which it may be called (a bitmask, like Reference-FMUs' `MASK_fmi2*`,
-//! `src/fmi2Functions.c`; FMI-NOTES §6). Steps are synchronous, so StepInProgress and
-//! StepCanceled never occur and are not represented.
+//! The shape of an FMI state machine, whatever the version: states numbered from 0 (each one a
+//! bit of a mask), and for every function the mask of the states in which it may be called (like
+//! Reference-FMUs' `MASK_fmi2*`, `src/fmi2Functions.c`; FMI-NOTES §6). Each version's face
+//! names its states ([`crate::fmi2::machine::FmiState`], [`crate::fmi3::machine::State`]) and
+//! tabulates its functions with [`funcs!`] (its `Func` is a [`Function`] of its states).
 
-/// State of an FMU instance.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FmiState {
-    /// After `fmi2Instantiate` or `fmi2Reset`: parameters and start values may be set.
-    Instantiated = 0,
-    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
-    InitializationMode = 1,
-    /// Ready for `fmi2DoStep` (the spec's "slaveInitialized").
-    StepComplete = 2,
-    /// After a step returned `fmi2Discard`: outputs are those of the last successful time.
-    StepFailed = 3,
-    /// After `fmi2Terminate`.
-    Terminated = 4,
-    /// After any call returned `fmi2Error`: sticky (get, status, reset, FMU state, free only).
-    Error = 5,
-    /// After `fmi2Fatal`: only `fmi2FreeInstance`.
-    Fatal = 6,
+use std::marker::PhantomData;
+
+/// The states of one FMI version's machine, as the core needs them: their bit in a mask, their
+/// names, the Error and Fatal states every version has, and how an FMU-state record carries them
+/// ([`super::state`]).
+pub trait MachineState: Copy + PartialEq + std::fmt::Debug {
+    /// The sticky state after a call returned Error (getters, FMU state, reset, free only).
+    const ERROR: Self;
+    /// The state after a call returned Fatal (free only).
+    const FATAL: Self;
+    /// Tag of a live [`super::state::Snapshot`] of this machine, checked before an `FMUstate`
+    /// pointer is used.
+    const SNAPSHOT_MAGIC: u64;
+    /// How a size mismatch names the instance's `N` ("this FMU has", "this instance is
+    /// configured with").
+    const N_CONTEXT: &'static str;
+    /// How restoring an FMU state of another `N` names the instance's ("this instance has N =",
+    /// ...), and what follows the number.
+    const RESTORE_N: (&'static str, &'static str);
+    /// Its code: its number, its bit in a mask, its byte in the serialized state.
+    fn code(self) -> u8;
+    /// The state with code `c`, if a record may carry it (never Fatal).
+    fn restorable(c: u8) -> Option<Self>;
+    /// Whether the beam is initialised in this state (`None`: either, as in Error).
+    fn initialized(self) -> Option<bool>;
+    /// Its name, as in the FMI specification.
+    fn name(self) -> &'static str;
+    /// Its bit in a [`Function`] mask.
+    fn bit(self) -> u8 {
+        1 << self.code()
+    }
 }
 
-impl FmiState {
-    /// Every state, in code order.
-    pub const ALL: [FmiState; 7] = [
-        FmiState::Instantiated,
-        FmiState::InitializationMode,
-        FmiState::StepComplete,
-        FmiState::StepFailed,
-        FmiState::Terminated,
-        FmiState::Error,
-        FmiState::Fatal,
-    ];
+/// An exported function: its C name and the states of machine `S` in which it may be called.
+#[derive(Debug, PartialEq, Eq)]
+pub struct Function<S> {
+    /// C name, e.g. `fmi2DoStep`.
+    pub name: &'static str,
+    /// Allowed states, one [`MachineState::bit`] each.
+    pub allowed: u8,
+    machine: PhantomData<fn() -> S>,
+}
 
-    /// The state's bit in a [`Func`] mask.
-    pub const fn bit(self) -> u8 {
-        1 << self as u8
+impl<S> Clone for Function<S> {
+    fn clone(&self) -> Self {
+        *self
     }
+}
 
-    /// Its name, as in the FMI specification.
-    pub fn name(self) -> &'static str {
-        match self {
-            FmiState::Instantiated => "Instantiated",
-            FmiState::InitializationMode => "InitializationMode",
-            FmiState::StepComplete => "StepComplete",
-            FmiState::StepFailed => "StepFailed",
-            FmiState::Terminated => "Terminated",
-            FmiState::Error => "Error",
-            FmiState::Fatal => "Fatal",
+impl<S> Copy for Function<S> {}
+
+impl<S> Function<S> {
+    /// The function `name` allowed in the states of mask `allowed`.
+    pub const fn new(name: &'static str, allowed: u8) -> Self {
+        Function {
+            name,
+            allowed,
+            machine: PhantomData,
         }
     }
 
-    /// Its code in the serialized FMU state.
-    pub fn code(self) -> u8 {
-        self as u8
-    }
-
-    /// The state with serialized code `c`.
-    pub fn from_code(c: u8) -> Option<FmiState> {
-        FmiState::ALL.get(usize::from(c)).copied()
+    /// The same states under the C name `name` (one mask for a family of functions).
+    pub const fn named(self, name: &'static str) -> Self {
+        Function::new(name, self.allowed)
     }
 }
 
-const I: u8 = FmiState::Instantiated.bit();
-const IM: u8 = FmiState::InitializationMode.bit();
-const SC: u8 = FmiState::StepComplete.bit();
-const SF: u8 = FmiState::StepFailed.bit();
-const T: u8 = FmiState::Terminated.bit();
-const E: u8 = FmiState::Error.bit();
-const F: u8 = FmiState::Fatal.bit();
-
-/// An exported function: its C name and the states in which it may be called.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Func {
-    /// C name, e.g. `fmi2DoStep`.
-    pub name: &'static str,
-    /// Allowed states, one [`FmiState::bit`] each.
-    pub allowed: u8,
-}
-
-impl Func {
+impl<S: MachineState> Function<S> {
     /// Whether the function may be called in `s`.
-    pub fn allows(&self, s: FmiState) -> bool {
+    pub fn allows(&self, s: S) -> bool {
         self.allowed & s.bit() != 0
     }
+
+    /// `Err` with the reason when the function may not be called in `s`.
+    pub fn check(&self, s: S) -> Result<(), String> {
+        if self.allows(s) {
+            Ok(())
+        } else {
+            Err(format!("illegal call in state {}", s.name()))
+        }
+    }
 }
 
-/// The table of a machine's functions: a `Func` constant each (the `Func` of the module that
-/// invokes it, FMI 2.0's or FMI 3.0's), and `ALL_FUNCS`.
+/// The table of a machine's functions: a `Func` constant each (of the `Func` type in scope
+/// where it is invoked, FMI 2.0's or FMI 3.0's), and `ALL_FUNCS`.
 macro_rules! funcs {
     ($($id:ident = $name:literal : $mask:expr;)*) => {
         $(
             #[doc = concat!("`", $name, "`.")]
-            pub const $id: Func = Func { name: $name, allowed: $mask };
+            pub const $id: Func = Func::new($name, $mask);
         )*
         /// Every function that takes an instance, for tests and documentation.
         pub const ALL_FUNCS: &[Func] = &[$($id),*];
     };
 }
 pub(crate) use funcs;
-
-funcs! {
-    SET_DEBUG_LOGGING = "fmi2SetDebugLogging": I | IM | SC | SF | T | E;
-    FREE_INSTANCE = "fmi2FreeInstance": I | IM | SC | SF | T | E | F;
-    SETUP_EXPERIMENT = "fmi2SetupExperiment": I;
-    ENTER_INITIALIZATION_MODE = "fmi2EnterInitializationMode": I;
-    EXIT_INITIALIZATION_MODE = "fmi2ExitInitializationMode": IM;
-    TERMINATE = "fmi2Terminate": SC | SF;
-    RESET = "fmi2Reset": I | IM | SC | SF | T | E;
-    GET_REAL = "fmi2GetReal": IM | SC | SF | T | E;
-    GET_INTEGER = "fmi2GetInteger": IM | SC | SF | T | E;
-    GET_BOOLEAN = "fmi2GetBoolean": IM | SC | SF | T | E;
-    GET_STRING = "fmi2GetString": IM | SC | SF | T | E;
-    SET_REAL = "fmi2SetReal": I | IM | SC;
-    SET_INTEGER = "fmi2SetInteger": I | IM | SC;
-    SET_BOOLEAN = "fmi2SetBoolean": I | IM | SC;
-    SET_STRING = "fmi2SetString": I | IM | SC;
-    GET_FMU_STATE = "fmi2GetFMUstate": I | IM | SC | SF | T | E;
-    SET_FMU_STATE = "fmi2SetFMUstate": I | IM | SC | SF | T | E;
-    FREE_FMU_STATE = "fmi2FreeFMUstate": I | IM | SC | SF | T | E | F;
-    SERIALIZED_FMU_STATE_SIZE = "fmi2SerializedFMUstateSize": I | IM | SC | SF | T | E;
-    SERIALIZE_FMU_STATE = "fmi2SerializeFMUstate": I | IM | SC | SF | T | E;
-    DESERIALIZE_FMU_STATE = "fmi2DeSerializeFMUstate": I | IM | SC | SF | T | E;
-    GET_DIRECTIONAL_DERIVATIVE = "fmi2GetDirectionalDerivative": IM | SC | SF | T | E;
-    SET_REAL_INPUT_DERIVATIVES = "fmi2SetRealInputDerivatives": I | IM | SC;
-    GET_REAL_OUTPUT_DERIVATIVES = "fmi2GetRealOutputDerivatives": SC | SF | T | E;
-    DO_STEP = "fmi2DoStep": SC;
-    // no step is ever pending; allowed wherever the call can be answered with "not supported"
-    CANCEL_STEP = "fmi2CancelStep": I | IM | SC | SF | T | E;
-    GET_STATUS = "fmi2GetStatus": SC | SF | T | E;
-    GET_REAL_STATUS = "fmi2GetRealStatus": SC | SF | T | E;
-    GET_INTEGER_STATUS = "fmi2GetIntegerStatus": SC | SF | T | E;
-    GET_BOOLEAN_STATUS = "fmi2GetBooleanStatus": SC | SF | T | E;
-    GET_STRING_STATUS = "fmi2GetStringStatus": SC | SF | T | E;
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn error_is_sticky_and_fatal_allows_only_freeing() {
-        let in_error: Vec<&str> = ALL_FUNCS
-            .iter()
-            .filter(|f| f.allows(FmiState::Error))
-            .map(|f| f.name)
-            .collect();
-        for name in &in_error {
-            assert!(
-                name.starts_with("fmi2Get")
-                    || name.contains("FMUstate")
-                    || [
-                        "fmi2Reset",
-                        "fmi2FreeInstance",
-                        "fmi2SetDebugLogging",
-                        "fmi2CancelStep"
-                    ]
-                    .contains(name),
-                "{name} must not be allowed after an error"
-            );
-        }
-        assert!(!DO_STEP.allows(FmiState::Error) && !SET_REAL.allows(FmiState::Error));
-        let in_fatal: Vec<&str> = ALL_FUNCS
-            .iter()
-            .filter(|f| f.allows(FmiState::Fatal))
-            .map(|f| f.name)
-            .collect();
-        assert_eq!(in_fatal, ["fmi2FreeInstance", "fmi2FreeFMUstate"]);
-    }
-
-    #[test]
-    fn codes_round_trip() {
-        for s in FmiState::ALL {
-            assert_eq!(FmiState::from_code(s.code()), Some(s));
-        }
-        assert_eq!(FmiState::from_code(7), None);
-    }
-}

@@ -1,4 +1,5 @@
-//! FMU states (`fmi2GetFMUstate` …): an in-memory [`Snapshot`] of everything an instance's
+//! FMU states (`fmi2GetFMUstate`, `fmi3GetFMUState` …), the same for both FMI versions: an
+//! in-memory [`Snapshot`] of everything an instance's
 //! future depends on, and its serialization in a versioned, explicit, pointer-free byte format
 //! that restores in another process.
 //!
@@ -12,7 +13,7 @@
 //! | `N` | u64 |
 //! | GUID | u32 length + UTF-8 bytes |
 //! | time (s) | f64 |
-//! | FMI state code ([`FmiState::code`]) | u8 |
+//! | FMI state code ([`MachineState::code`]) | u8 |
 //! | state vector: count (0 before initialisation, else `2(N+1)+9`, [`crate::model::chain::Layout`]) + values | u64 + f64 × count |
 //! | parameters: count + values, every non-constant parameter in value-reference order (Booleans 0/1) | u64 + f64 × count |
 //! | inputs: count + values, in value-reference order (may be non-finite, as set) | u64 + f64 × count |
@@ -28,8 +29,8 @@
 //! region's `y_H`, `v_H` and the running maxima `F_c_max`, `theta_max`, `alpha_max` in the state
 //! vector; the inputs `y_base`, `theta_base`). A version-1 record is refused by its version.
 
-use super::component::{Component, Experiment};
-use super::machine::FmiState;
+pub use super::machine::MachineState;
+use super::session::Experiment;
 use crate::instance::Instance;
 use crate::integrate::Simulation;
 use crate::model::params::Params;
@@ -39,56 +40,13 @@ use crate::variables::{Causality, Table, Variability, Variable};
 pub const MAGIC: [u8; 8] = *b"SSTRUCT\0";
 /// Current format version.
 pub const VERSION: u32 = 2;
-/// Tag of a live [`Snapshot`], checked before an `fmi2FMUstate` is used.
-pub const SNAPSHOT_MAGIC: u64 = 0x5353_5452_5543_5453; // "SSTRUCTS"
-
-/// A state machine whose state an FMU-state record carries: FMI 2.0's [`FmiState`] or FMI
-/// 3.0's ([`crate::fmi3::machine::State`]). The byte format is the same for both; the GUID
-/// (instantiation token) in the record tells them apart.
-pub trait MachineState: Copy + std::fmt::Debug {
-    /// Tag of a live [`Snapshot`] of this machine, checked before an `FMUstate` pointer is used.
-    const SNAPSHOT_MAGIC: u64;
-    /// How a size mismatch names the instance's `N` ("this FMU has", "this instance is
-    /// configured with").
-    const N_CONTEXT: &'static str;
-    /// Its code in the serialized state.
-    fn code(self) -> u8;
-    /// The state with code `c`, if a record may carry it (never Fatal).
-    fn restorable(c: u8) -> Option<Self>;
-    /// Whether the beam is initialised in this state (`None`: either, as in Error).
-    fn initialized(self) -> Option<bool>;
-    /// Its name, for messages.
-    fn label(self) -> &'static str;
-}
-
-impl MachineState for FmiState {
-    const SNAPSHOT_MAGIC: u64 = SNAPSHOT_MAGIC;
-    const N_CONTEXT: &'static str = "this FMU has";
-    fn code(self) -> u8 {
-        FmiState::code(self)
-    }
-    fn restorable(c: u8) -> Option<Self> {
-        FmiState::from_code(c).filter(|s| *s != FmiState::Fatal)
-    }
-    fn initialized(self) -> Option<bool> {
-        match self {
-            FmiState::Instantiated | FmiState::InitializationMode => Some(false),
-            FmiState::Error => None,
-            _ => Some(true),
-        }
-    }
-    fn label(self) -> &'static str {
-        self.name()
-    }
-}
-
 /// Everything an instance's future depends on: the beam (parameters, inputs, simulation
 /// state, time) and the FMI state, experiment and last successful time. Not the logger, the
 /// instance name or the debug-logging settings, which belong to the instance.
 #[derive(Clone, Debug)]
 // repr(C): the tag is the first 8 bytes, so checking it reads inside any tagged allocation
 #[repr(C)]
-pub struct Snapshot<S: MachineState = FmiState> {
+pub struct Snapshot<S: MachineState> {
     /// [`MachineState::SNAPSHOT_MAGIC`] while alive.
     pub(crate) magic: u64,
     /// Structure size `N`.
@@ -101,36 +59,6 @@ pub struct Snapshot<S: MachineState = FmiState> {
     pub(crate) experiment: Experiment,
     /// Time (s) of the last successful step.
     pub(crate) last_successful_time: f64,
-}
-
-impl Component {
-    /// `fmi2GetFMUstate`: a copy of the instance's state.
-    pub fn snapshot(&self) -> Snapshot {
-        Snapshot {
-            magic: SNAPSHOT_MAGIC,
-            n: self.n,
-            inst: self.inst.clone(),
-            state: self.state,
-            experiment: self.experiment,
-            last_successful_time: self.last_successful_time,
-        }
-    }
-
-    /// `fmi2SetFMUstate`: restores `s` (taken from an instance of the same FMU), FMI state
-    /// included, so a restore right after `fmi2Instantiate` can go straight to `fmi2DoStep`.
-    pub fn restore(&mut self, s: &Snapshot) -> Result<(), String> {
-        if s.n != self.n {
-            return Err(format!(
-                "the FMU state is for N = {} links, this instance has N = {}",
-                s.n, self.n
-            ));
-        }
-        self.inst = s.inst.clone();
-        self.state = s.state;
-        self.experiment = s.experiment;
-        self.last_successful_time = s.last_successful_time;
-        Ok(())
-    }
 }
 
 /// 64-bit FNV-1a hash of `bytes`.
@@ -403,7 +331,7 @@ pub fn deserialize<S: MachineState>(
     {
         return Err(format!(
             "FMI state {} does not agree with a state vector of {} values",
-            state.label(),
+            state.name(),
             inst.simulation().map_or(0, |s| s.state().len())
         ));
     }

@@ -1,6 +1,6 @@
-//! One FMI 3.0 instance: a [`crate::instance::Instance`] for the configured `N`, the FMI 3.0
-//! state, the logger, the experiment and the last successful time, and the safe methods the
-//! exported functions call. Every method returns a `Result`; the `Err` text is logged by the
+//! One FMI 3.0 instance: the core's [`Session`] (beam for the configured `N`, FMI 3.0 state,
+//! logger, experiment, last successful time) plus the instantiation token, and the safe methods
+//! the exported functions call. Every method returns a `Result`; the `Err` text is logged by the
 //! caller and puts the instance in the Error state.
 //!
 //! Values are exchanged per FMI 3.0 variable ([`crate::variables3`]): a variable contributes
@@ -10,10 +10,10 @@
 
 use super::machine::State;
 use crate::description3;
-use crate::fmi::component::{step, CallResult, Experiment, Outcome, Stepped};
+use crate::fmi::entry::Guarded;
 use crate::fmi::log::Logger;
-use crate::fmi::state::Snapshot;
-use crate::instance::Instance;
+use crate::fmi::machine::MachineState;
+use crate::fmi::session::{kind_of, CallResult, Outcome, Session};
 use crate::model::params::{Params, DEFAULT_LINKS};
 use crate::variables::{Causality, Initial, Shape, Variability, Variable};
 use crate::variables3::{self as v3, Kind3, Type3, Variable3, MAX_FMI3_LINKS};
@@ -27,24 +27,20 @@ pub const COMPONENT3_MAGIC: u64 = 0x5353_5452_5543_3346; // "SSTRUC3F"
 pub struct Component3 {
     /// [`COMPONENT3_MAGIC`] while alive.
     pub(crate) magic: u64,
-    /// The beam, for the configured `N`.
-    pub(crate) inst: Instance,
-    /// FMI 3.0 state.
-    pub(crate) state: State,
-    /// Logger, instance name, debug-logging settings.
-    pub(crate) log: Logger,
-    /// `loggingOn` at instantiation, restored by `fmi3Reset`.
-    logging_on_at_instantiate: bool,
-    /// The configured structure size `N`.
-    pub(crate) n: usize,
-    /// MODEL.md's defaults for `N` (what a reset or a deserialized state starts from).
-    pub(crate) defaults: Params,
+    /// Beam for the configured `N` (with MODEL.md's defaults for it), FMI 3.0 state, logger,
+    /// experiment, last successful time.
+    pub(crate) core: Session<State>,
     /// The instantiation token of the description, [`description3::token`].
     pub(crate) token: String,
-    /// Start, stop, tolerance of `fmi3EnterInitializationMode`.
-    pub(crate) experiment: Experiment,
-    /// Time (s) the beam reached at the end of the last step (or the start).
-    pub(crate) last_successful_time: f64,
+}
+
+impl Guarded for Component3 {
+    type State = State;
+    const MAGIC: u64 = COMPONENT3_MAGIC;
+    const FREE: &'static str = "fmi3FreeInstance";
+    fn session(&mut self) -> &mut Session<State> {
+        &mut self.core
+    }
 }
 
 /// The values of the variables `vrs` in one call: each variable and where its values start.
@@ -77,41 +73,32 @@ impl Component3 {
                  no intermediate update (providesIntermediateUpdate = false)"
             ));
         }
-        let defaults = Params::defaults(DEFAULT_LINKS);
-        let inst = Instance::from_defaults(defaults.clone());
-        let logging_on_at_instantiate = log.debug();
         Ok(Component3 {
             magic: COMPONENT3_MAGIC,
-            inst,
-            state: State::Instantiated,
-            log,
-            logging_on_at_instantiate,
-            n: DEFAULT_LINKS,
-            defaults,
+            core: Session::new(
+                DEFAULT_LINKS,
+                Params::defaults(DEFAULT_LINKS),
+                State::Instantiated,
+                log,
+            ),
             token: expected,
-            experiment: Experiment::default(),
-            last_successful_time: 0.0,
         })
     }
 
     /// `fmi3Reset`: exactly the state after instantiation (the default `N` and its defaults,
     /// time, state machine, debug logging as given then).
     pub fn reset(&mut self) -> CallResult {
-        self.defaults = Params::defaults(DEFAULT_LINKS);
-        self.inst = Instance::from_defaults(self.defaults.clone());
-        self.n = DEFAULT_LINKS;
-        self.state = State::Instantiated;
-        self.experiment = Experiment::default();
-        self.last_successful_time = 0.0;
-        self.log
-            .set_debug_logging(self.logging_on_at_instantiate, &[]);
-        Ok(Outcome::Ok)
+        self.core.reset(
+            DEFAULT_LINKS,
+            Params::defaults(DEFAULT_LINKS),
+            State::Instantiated,
+        )
     }
 
     /// `fmi3EnterConfigurationMode`: from Instantiated; from Step Mode it would be
     /// Reconfiguration Mode, which needs a tunable structural parameter, and `N` is fixed.
     pub fn enter_configuration_mode(&mut self) -> CallResult {
-        if self.state == State::StepMode {
+        if self.core.state == State::StepMode {
             return Err(
                 "Reconfiguration Mode is not supported: the structural parameter N has \
                         variability=\"fixed\" (a beam cannot change its number of links while it \
@@ -119,13 +106,13 @@ impl Component3 {
                     .into(),
             );
         }
-        self.state = State::ConfigurationMode;
+        self.core.state = State::ConfigurationMode;
         Ok(Outcome::Ok)
     }
 
     /// `fmi3ExitConfigurationMode`.
     pub fn exit_configuration_mode(&mut self) -> CallResult {
-        self.state = State::Instantiated;
+        self.core.state = State::Instantiated;
         Ok(Outcome::Ok)
     }
 
@@ -136,27 +123,19 @@ impl Component3 {
         start: f64,
         stop: Option<f64>,
     ) -> CallResult {
-        let (experiment, outcome) = Experiment::new(tolerance, start, stop)?;
-        self.experiment = experiment;
-        self.inst.set_t_start(start);
-        self.last_successful_time = start;
-        self.state = State::InitializationMode;
+        let outcome = self.core.set_experiment(tolerance, start, stop)?;
+        self.core.state = State::InitializationMode;
         Ok(outcome)
     }
 
     /// `fmi3ExitInitializationMode`: validates every parameter and computes the initial state.
     pub fn exit_initialization_mode(&mut self) -> CallResult {
-        self.inst
-            .initialize()
-            .map_err(|e| format!("cannot initialise: {e}"))?;
-        self.last_successful_time = self.inst.time();
-        self.state = State::StepMode;
-        Ok(Outcome::Ok)
+        self.core.initialize(State::StepMode)
     }
 
     /// `fmi3Terminate`.
     pub fn terminate(&mut self) -> CallResult {
-        self.state = State::Terminated;
+        self.core.state = State::Terminated;
         Ok(Outcome::Ok)
     }
 
@@ -176,7 +155,7 @@ impl Component3 {
                 ));
             }
             out.push((v, at));
-            at += v.count(self.n);
+            at += v.count(self.core.n);
         }
         if at != n_values {
             let sizes: Vec<String> = out
@@ -195,11 +174,11 @@ impl Component3 {
 
     /// "1 value", "9 elements (N - 1 with N = 10)", ...
     fn size_text(&self, v: &Variable3) -> String {
-        let c = v.count(self.n);
+        let c = v.count(self.core.n);
         match v.shape() {
             Shape::Scalar => "1 value (scalar)".to_string(),
-            Shape::PerLink => format!("{c} elements (N = {})", self.n),
-            Shape::PerJoint => format!("{c} elements (N - 1 with N = {})", self.n),
+            Shape::PerLink => format!("{c} elements (N = {})", self.core.n),
+            Shape::PerJoint => format!("{c} elements (N - 1 with N = {})", self.core.n),
         }
     }
 
@@ -210,52 +189,41 @@ impl Component3 {
         Variable {
             family: f,
             index,
-            vr: self.inst.table().vr_of(f.var, index),
+            vr: self.core.inst.table().vr_of(f.var, index),
         }
     }
 
     /// Reads variables of type `ty` into `out` (position, value as a real; Booleans 0/1, the
-    /// structural parameters as their value); refuses a non-finite value of anything but an
-    /// input rather than publishing it. In the Error state every variable reads at the last good
-    /// state ([`Instance::get_last_good`]), for the host's diagnostics.
+    /// structural parameters as their value), each element as [`Session::read`] gives it: an
+    /// input as set, anything else finite (at the last good state in the Error state, at the
+    /// last finite inputs after a discarded step).
     pub fn get(
-        &self,
+        &mut self,
         vrs: &[u32],
         ty: Type3,
         n_values: usize,
         mut out: impl FnMut(usize, f64),
     ) -> CallResult {
         let layout = self.layout(vrs, ty, n_values)?;
+        let n = self.core.n;
         for (v, at) in &layout {
             if v.is_structural() {
                 let x = match v.kind {
-                    Kind3::NJoints => self.n - 1,
-                    _ => self.n,
+                    Kind3::NJoints => n - 1,
+                    _ => n,
                 };
                 out(*at, x as f64);
                 continue;
             }
-            for e in 0..v.count(self.n) {
+            for e in 0..v.count(n) {
                 let var = self.element(v, e);
-                // in Error every variable reads at the last good state, as FMI 2.0's getters do
-                let x = if self.state == State::Error {
-                    self.inst.get_last_good(&var)
-                } else {
-                    self.inst.get_var(&var)
-                }
-                .map_err(|e| e.to_string())?;
-                if !x.is_finite() && var.family.causality != Causality::Input {
-                    return Err(format!(
-                        "{} = {x} is not finite with the inputs as set; not published",
-                        var.name()
-                    ));
-                }
-                out(at + e, x);
+                out(at + e, self.core.read(&var)?);
             }
-            self.log
-                .call(|| format!("  {} ({} values)", v.name(), v.count(self.n)));
+            self.core
+                .log
+                .call(|| format!("  {} ({} values)", v.name(), v.count(n)));
         }
-        Ok(Outcome::Ok)
+        Ok(self.core.reads_done())
     }
 
     /// Whether `v` may be set now (FMI 3.0 §2.3: in Configuration Mode the structural
@@ -263,7 +231,7 @@ impl Component3 {
     /// Initialization Mode the same; in Step Mode inputs only).
     fn check_settable(&self, v: &Variable3) -> CallResult<()> {
         if v.is_structural() {
-            return match self.state {
+            return match self.core.state {
                 State::ConfigurationMode => Ok(()),
                 s => Err(format!(
                     "{} is a structural parameter and cannot be set in state {}: set it in \
@@ -277,7 +245,7 @@ impl Component3 {
         let f = v.family().expect("non-structural variables are families");
         let input = f.causality == Causality::Input;
         let exact = f.initial == Some(Initial::Exact) && f.variability != Variability::Constant;
-        let ok = match self.state {
+        let ok = match self.core.state {
             State::Instantiated | State::InitializationMode => input || exact,
             State::StepMode => input,
             _ => false,
@@ -285,19 +253,12 @@ impl Component3 {
         if ok {
             return Ok(());
         }
-        let what = match (f.causality, f.variability) {
-            (_, Variability::Constant) => "a constant",
-            (Causality::Parameter, _) => "a fixed parameter",
-            (Causality::CalculatedParameter, _) => "a calculated parameter",
-            (Causality::Output, _) => "an output",
-            (Causality::Independent, _) => "the independent variable",
-            (Causality::Input, _) => "an input",
-        };
         Err(format!(
-            "{} is {what} and cannot be set in state {}{}",
+            "{} is {} and cannot be set in state {}{}",
             v.name(),
-            self.state.name(),
-            match self.state {
+            kind_of(f),
+            self.core.state.name(),
+            match self.core.state {
                 State::ConfigurationMode => " (only the structural parameters N, N_joints can)",
                 State::StepMode => " (only inputs can)",
                 _ => " (only inputs and parameters with initial=\"exact\" can)",
@@ -324,11 +285,11 @@ impl Component3 {
                 self.set_structural(v, value(*at))?;
                 continue;
             }
-            for e in 0..v.count(self.n) {
+            for e in 0..v.count(self.core.n) {
                 let var = self.element(v, e);
                 let x = value(at + e);
-                self.log.call(|| format!("  {} := {x}", var.name()));
-                self.inst.set_var(&var, x).map_err(|e| e.to_string())?;
+                self.core.log.call(|| format!("  {} := {x}", var.name()));
+                self.core.inst.set_var(&var, x).map_err(|e| e.to_string())?;
             }
         }
         Ok(Outcome::Ok)
@@ -341,10 +302,11 @@ impl Component3 {
         // larger one is out of bounds anyway
         match v.kind {
             Kind3::NJoints => {
-                if x != (self.n - 1) as f64 {
+                let n = self.core.n;
+                if x != (n - 1) as f64 {
                     return Err(format!(
                         "N_joints = {x} is refused: it is N - 1 = {} and follows N (set N instead)",
-                        self.n - 1
+                        n - 1
                     ));
                 }
                 Ok(())
@@ -354,15 +316,13 @@ impl Component3 {
                     return Err(format!(
                         "N = {x} is out of bounds: 2 <= N <= {MAX_FMI3_LINKS} (modelDescription.xml \
                          min and max); N stays {}",
-                        self.n
+                        self.core.n
                     ));
                 }
                 let n = x as usize;
-                self.log.call(|| format!("  N := {n}"));
-                if n != self.n {
-                    self.defaults = Params::defaults(n);
-                    self.inst = Instance::from_defaults(self.defaults.clone());
-                    self.n = n;
+                self.core.log.call(|| format!("  N := {n}"));
+                if n != self.core.n {
+                    self.core.reconfigure(n, Params::defaults(n));
                 }
                 Ok(())
             }
@@ -370,25 +330,12 @@ impl Component3 {
     }
 
     /// `fmi3DoStep` from the master's `t` over `h` (s): the step of FMI 2.0
-    /// ([`step`]); returns the status and the time the beam reached (`lastSuccessfulTime`). A
+    /// ([`Session::do_step`]); returns the status and the time the beam reached (`lastSuccessfulTime`). A
     /// Discard leaves the instance in Step Mode at the last good time (FMI 3.0 has no
     /// StepFailed state): the master may roll back with `fmi3SetFMUState`, retry from that
     /// time, or terminate.
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult<(Outcome, f64)> {
-        let stepped = step(&mut self.inst, &self.experiment, t, h, "lastSuccessfulTime")?;
-        match stepped {
-            Stepped::Completed => {
-                self.last_successful_time = t + h;
-                Ok((Outcome::Ok, t + h))
-            }
-            Stepped::Discarded {
-                t_last_good,
-                reason,
-            } => {
-                self.last_successful_time = t_last_good;
-                Ok((Outcome::Discard(reason), t_last_good))
-            }
-        }
+        self.core.do_step(t, h, "lastSuccessfulTime", None)
     }
 
     /// `fmi3GetNumberOfVariableDependencies` / `fmi3GetVariableDependencies`: the dependencies
@@ -397,7 +344,7 @@ impl Component3 {
     pub fn dependencies(&self, vr: u32) -> CallResult<Vec<(usize, u32, usize)>> {
         let v = v3::by_vr(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
         match v.family() {
-            Some(_) if v.is_output() => Ok(v3::output_dependencies(&v, self.n)),
+            Some(_) if v.is_output() => Ok(v3::output_dependencies(&v, self.core.n)),
             _ => Err(format!(
                 "{} (vr {vr}) is a {}, not an output: ModelStructure gives dependencies of the \
                  outputs (the initial unknowns may depend on every parameter and input)",
@@ -405,36 +352,5 @@ impl Component3 {
                 v.causality()
             )),
         }
-    }
-}
-
-impl Component3 {
-    /// `fmi3GetFMUState`: a copy of the instance's state.
-    pub fn snapshot(&self) -> Snapshot<State> {
-        Snapshot {
-            magic: <State as crate::fmi::state::MachineState>::SNAPSHOT_MAGIC,
-            n: self.n,
-            inst: self.inst.clone(),
-            state: self.state,
-            experiment: self.experiment,
-            last_successful_time: self.last_successful_time,
-        }
-    }
-
-    /// `fmi3SetFMUState`: restores `s`, FMI state included; refused when `s` was taken at
-    /// another `N` than the instance is configured with.
-    pub fn restore(&mut self, s: &Snapshot<State>) -> CallResult<()> {
-        if s.n != self.n {
-            return Err(format!(
-                "the FMU state is for N = {} links, this instance is configured with N = {} \
-                 (set N in Configuration Mode first)",
-                s.n, self.n
-            ));
-        }
-        self.inst = s.inst.clone();
-        self.state = s.state;
-        self.experiment = s.experiment;
-        self.last_successful_time = s.last_successful_time;
-        Ok(())
     }
 }

@@ -5,7 +5,7 @@
 //! numeric types) are exported too and answer with a logged error.
 //!
 //! Every function that takes an instance has the shape of FMI 2.0's
-//! ([`crate::fmi::functions::guarded`]): a NULL or foreign instance is refused, the body runs
+//! ([`crate::fmi::entry::guarded`]): a NULL or foreign instance is refused, the body runs
 //! inside `catch_unwind` (a panic becomes `fmi3Fatal`), the call is checked against the state
 //! machine ([`super::machine`]), pointer arguments are checked for NULL, a safe method of
 //! [`Component3`] runs and its `Result` becomes the status with the reason logged.
@@ -16,46 +16,20 @@
 #![allow(clippy::too_many_arguments)]
 // every function is written out (no macro), so that cbindgen sees it for the signature check
 
-use super::component::{Component3, COMPONENT3_MAGIC};
+use super::component::Component3;
 use super::machine::{self as m, Func, State};
 use super::types::*;
-use crate::fmi::component::{CallResult, Outcome};
-use crate::fmi::functions::{
-    free_snapshot, guarded, opt_str, out, panic_text, shown, slice, slice_mut, snapshot, store,
-    unsupported, write_serialized, Guarded,
+use crate::fmi::entry::{
+    free_instance, free_snapshot, guarded, instantiate, opt_str, out, set_debug_logging, shown,
+    slice, slice_mut, snapshot, store, unsupported, write_serialized,
 };
 use crate::fmi::log::{Category, Logger, Sink};
+use crate::fmi::session::{CallResult, Outcome};
 use crate::fmi::state;
 use crate::variables3::Type3;
 use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
-
-impl Guarded for Component3 {
-    type Func = Func;
-    const MAGIC: u64 = COMPONENT3_MAGIC;
-    const FREE: &'static str = "fmi3FreeInstance";
-    fn name_of(f: Func) -> &'static str {
-        f.name
-    }
-    fn logger(&self) -> &Logger {
-        &self.log
-    }
-    fn check_state(&self, f: Func) -> Result<(), String> {
-        if f.allows(self.state) {
-            Ok(())
-        } else {
-            Err(format!("illegal call in state {}", self.state.name()))
-        }
-    }
-    fn fail(&mut self, fatal: bool) {
-        if fatal {
-            self.state = State::Fatal;
-        } else if self.state != State::Fatal {
-            self.state = State::Error;
-        }
-    }
-}
 
 /// The shape of every FMI 3.0 entry point that takes an instance (see the module doc).
 unsafe fn with_instance(
@@ -65,14 +39,6 @@ unsafe fn with_instance(
     body: impl FnOnce(&mut Component3) -> CallResult,
 ) -> fmi3Status {
     guarded::<Component3>(c, f, args, body)
-}
-
-/// `f`'s states under the C name `name` (one mask for a family of functions).
-const fn named(f: Func, name: &'static str) -> Func {
-    Func {
-        name,
-        allowed: f.allowed,
-    }
 }
 
 /// `n` input Booleans at `p`, read as bytes (any non-zero byte is true; a C `bool` is one byte
@@ -110,22 +76,7 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
         instance,
         m::SET_DEBUG_LOGGING,
         || format!("loggingOn = {loggingOn}, nCategories = {nCategories}"),
-        |comp| {
-            let names = slice(categories, nCategories, "categories")?
-                .iter()
-                .map(|&p| opt_str(p).ok_or("a category is NULL"))
-                .collect::<Result<Vec<String>, _>>()?;
-            let unknown = comp.log.set_debug_logging(loggingOn, &names);
-            if unknown.is_empty() {
-                Ok(Outcome::Ok)
-            } else {
-                Ok(Outcome::Warning(format!(
-                    "unknown log categories ignored: {}; this FMU has {}",
-                    unknown.join(", "),
-                    Category::names()
-                )))
-            }
-        },
+        |comp| set_debug_logging(&mut comp.core.log, loggingOn, categories, nCategories),
     )
 }
 
@@ -229,63 +180,40 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         environment: instanceEnvironment,
         log_message: logMessage,
     };
-    let r = catch_unwind(|| {
-        let name = opt_str(instanceName);
-        let token = opt_str(instantiationToken);
-        let path = opt_str(resourcePath);
-        let log = Logger::with_sink(Some(sink), name.as_deref().unwrap_or("sstruct"), loggingOn);
-        log.call(|| {
-            format!(
-                "fmi3InstantiateCoSimulation(instanceName = {}, instantiationToken = {}, \
-                 resourcePath = {}, visible = {visible}, loggingOn = {loggingOn}, eventModeUsed \
-                 = {eventModeUsed}, earlyReturnAllowed = {earlyReturnAllowed}, \
-                 nRequiredIntermediateVariables = {nRequiredIntermediateVariables})",
-                shown(&name),
-                shown(&token),
-                shown(&path)
+    instantiate(
+        "fmi3InstantiateCoSimulation",
+        Some(sink),
+        instanceName,
+        loggingOn,
+        |name, log| {
+            let token = opt_str(instantiationToken);
+            let path = opt_str(resourcePath);
+            log.call(|| {
+                format!(
+                    "fmi3InstantiateCoSimulation(instanceName = {}, instantiationToken = {}, \
+                     resourcePath = {}, visible = {visible}, loggingOn = {loggingOn}, \
+                     eventModeUsed = {eventModeUsed}, earlyReturnAllowed = \
+                     {earlyReturnAllowed}, nRequiredIntermediateVariables = \
+                     {nRequiredIntermediateVariables})",
+                    shown(&name.map(str::to_string)),
+                    shown(&token),
+                    shown(&path)
+                )
+            });
+            Component3::instantiate(
+                name,
+                token.as_deref(),
+                nRequiredIntermediateVariables,
+                log.clone(),
             )
-        });
-        match Component3::instantiate(
-            name.as_deref(),
-            token.as_deref(),
-            nRequiredIntermediateVariables,
-            log.clone(),
-        ) {
-            Ok(comp) => Box::into_raw(Box::new(comp)) as fmi3Instance,
-            Err(msg) => {
-                log.log(
-                    fmi3Error,
-                    Category::Error,
-                    &format!("fmi3InstantiateCoSimulation: {msg}; no instance was created"),
-                );
-                ptr::null_mut()
-            }
-        }
-    });
-    r.unwrap_or_else(|payload| {
-        let msg = format!(
-            "fmi3InstantiateCoSimulation: internal error, no instance was created: {}",
-            panic_text(payload.as_ref())
-        );
-        let _ = catch_unwind(|| {
-            Logger::with_sink(Some(sink), "sstruct", false).status(fmi3Fatal, &msg)
-        });
-        ptr::null_mut()
-    })
+        },
+    )
 }
 
 /// `fmi3FreeInstance`: destroys the instance, in any state; NULL is ignored.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
-    let Some(comp) = crate::fmi::functions::tagged::<Component3>(instance) else {
-        return;
-    };
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        comp.log.call(|| "fmi3FreeInstance()".to_string());
-        comp.magic = 0;
-        // SAFETY: `instance` is the box made by `fmi3InstantiateCoSimulation`; not used after.
-        drop(Box::from_raw(instance as *mut Component3));
-    }));
+    free_instance::<Component3>(instance)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -366,7 +294,7 @@ unsafe fn get_values<T>(
 ) -> fmi3Status {
     with_instance(
         instance,
-        named(m::GET, name),
+        Func::named(m::GET, name),
         || format!("nValueReferences = {nValueReferences}, nValues = {nValues}"),
         |comp| {
             let vrs = slice(valueReferences, nValueReferences, "valueReferences")?;
@@ -389,7 +317,7 @@ unsafe fn set_values<T>(
 ) -> fmi3Status {
     with_instance(
         instance,
-        named(m::SET, name),
+        Func::named(m::SET, name),
         || format!("nValueReferences = {nValueReferences}, nValues = {nValues}"),
         |comp| {
             let vrs = slice(valueReferences, nValueReferences, "valueReferences")?;
@@ -923,7 +851,7 @@ pub unsafe extern "C" fn fmi3GetBinary(
 ) -> fmi3Status {
     with_instance(
         instance,
-        named(m::GET, "fmi3GetBinary"),
+        Func::named(m::GET, "fmi3GetBinary"),
         || format!("nValueReferences = {nValueReferences}, nValues = {nValues}"),
         |_| {
             let vrs = slice(valueReferences, nValueReferences, "valueReferences")?;
@@ -946,7 +874,7 @@ pub unsafe extern "C" fn fmi3SetBinary(
 ) -> fmi3Status {
     with_instance(
         instance,
-        named(m::SET, "fmi3SetBinary"),
+        Func::named(m::SET, "fmi3SetBinary"),
         || format!("nValueReferences = {nValueReferences}, nValues = {nValues}"),
         |_| {
             let vrs = slice(valueReferences, nValueReferences, "valueReferences")?;
@@ -967,7 +895,7 @@ pub unsafe extern "C" fn fmi3GetClock(
 ) -> fmi3Status {
     with_instance(
         instance,
-        named(m::CLOCKS, "fmi3GetClock"),
+        Func::named(m::CLOCKS, "fmi3GetClock"),
         || format!("nValueReferences = {nValueReferences}"),
         |_| {
             let vrs = slice(valueReferences, nValueReferences, "valueReferences")?;
@@ -987,7 +915,7 @@ pub unsafe extern "C" fn fmi3SetClock(
 ) -> fmi3Status {
     with_instance(
         instance,
-        named(m::CLOCKS, "fmi3SetClock"),
+        Func::named(m::CLOCKS, "fmi3SetClock"),
         || format!("nValueReferences = {nValueReferences}"),
         |_| {
             let vrs = slice(valueReferences, nValueReferences, "valueReferences")?;
@@ -1081,7 +1009,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(
     FMUState: *mut fmi3FMUState,
 ) -> fmi3Status {
     with_instance(instance, m::GET_FMU_STATE, String::new, |comp| {
-        store(FMUState, comp.snapshot())
+        store(FMUState, comp.core.snapshot())
     })
 }
 
@@ -1093,7 +1021,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(
 ) -> fmi3Status {
     with_instance(instance, m::SET_FMU_STATE, String::new, |comp| {
         let snap = snapshot::<State>(FMUState)?;
-        comp.restore(snap)?;
+        comp.core.restore(snap)?;
         Ok(Outcome::Ok)
     })
 }
@@ -1165,7 +1093,7 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
         || format!("size = {size}"),
         |comp| {
             let bytes = slice(serializedState, size, "serializedState")?;
-            let snap = state::deserialize::<State>(bytes, &comp.defaults, &comp.token)
+            let snap = state::deserialize::<State>(bytes, &comp.core.defaults, &comp.token)
                 .map_err(|e| format!("cannot deserialize the FMU state: {e}"))?;
             store(FMUState, snap)
         },
@@ -1262,7 +1190,7 @@ unsafe fn no_clocks(
 ) -> fmi3Status {
     with_instance(
         instance,
-        named(m::CLOCKS, name),
+        Func::named(m::CLOCKS, name),
         || format!("nValueReferences = {nValueReferences}"),
         |_| unsupported(NO_CLOCKS),
     )
@@ -1375,7 +1303,7 @@ pub unsafe extern "C" fn fmi3SetShiftFraction(
 pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> fmi3Status {
     with_instance(
         instance,
-        named(m::DISCRETE_STATES, "fmi3EvaluateDiscreteStates"),
+        Func::named(m::DISCRETE_STATES, "fmi3EvaluateDiscreteStates"),
         String::new,
         |_| unsupported("providesEvaluateDiscreteStates = false"),
     )
@@ -1400,7 +1328,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     let _ = (nextEventTimeDefined, nextEventTime);
     with_instance(
         instance,
-        named(m::DISCRETE_STATES, "fmi3UpdateDiscreteStates"),
+        Func::named(m::DISCRETE_STATES, "fmi3UpdateDiscreteStates"),
         String::new,
         |_| unsupported("this FMU has no Event Mode (hasEventMode = false)"),
     )
@@ -1417,7 +1345,7 @@ unsafe fn model_exchange_only(
     name: &'static str,
     args: impl FnOnce() -> String,
 ) -> fmi3Status {
-    with_instance(instance, named(m::MODEL_EXCHANGE, name), args, |_| {
+    with_instance(instance, Func::named(m::MODEL_EXCHANGE, name), args, |_| {
         unsupported(NO_ME)
     })
 }
@@ -1600,7 +1528,7 @@ pub unsafe extern "C" fn fmi3DoStep(
             put(eventHandlingNeeded, false);
             put(terminateSimulation, false);
             put(earlyReturn, false);
-            put(lastSuccessfulTime, comp.inst.time());
+            put(lastSuccessfulTime, comp.core.inst.time());
             out(eventHandlingNeeded, "eventHandlingNeeded")?;
             out(terminateSimulation, "terminateSimulation")?;
             out(earlyReturn, "earlyReturn")?;

@@ -3,10 +3,10 @@
 //! which it may be called. No event mode, intermediate update or tunable structural parameter is
 //! offered, so Event Mode, Intermediate Update Mode and Reconfiguration Mode never occur; a
 //! step that returns `fmi3Discard` leaves the instance in Step Mode at the last good time (FMI
-//! 3.0 has no StepFailed state). Error and Fatal are explicit, as in [`crate::fmi::machine`].
+//! 3.0 has no StepFailed state). Error and Fatal are explicit, as in [`crate::fmi2::machine`]; the
+//! shape is the core's, [`crate::fmi::machine`].
 
-use crate::fmi::machine::funcs;
-use crate::fmi::state::MachineState;
+use crate::fmi::machine::{funcs, Function, MachineState};
 
 /// State of an FMI 3.0 instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -40,29 +40,17 @@ impl State {
         State::Error,
         State::Fatal,
     ];
-
-    /// The state's bit in a [`Func`] mask.
-    pub const fn bit(self) -> u8 {
-        1 << self as u8
-    }
-
-    /// Its name, as in the FMI 3.0 specification.
-    pub fn name(self) -> &'static str {
-        match self {
-            State::Instantiated => "Instantiated",
-            State::ConfigurationMode => "ConfigurationMode",
-            State::InitializationMode => "InitializationMode",
-            State::StepMode => "StepMode",
-            State::Terminated => "Terminated",
-            State::Error => "Error",
-            State::Fatal => "Fatal",
-        }
-    }
 }
 
 impl MachineState for State {
+    const ERROR: Self = State::Error;
+    const FATAL: Self = State::Fatal;
     const SNAPSHOT_MAGIC: u64 = 0x5353_5452_5543_3353; // "SSTRUC3S"
     const N_CONTEXT: &'static str = "this instance is configured with";
+    const RESTORE_N: (&'static str, &'static str) = (
+        "this instance is configured with",
+        " (set N in Configuration Mode first)",
+    );
     fn code(self) -> u8 {
         self as u8
     }
@@ -82,37 +70,32 @@ impl MachineState for State {
             _ => Some(true),
         }
     }
-    fn label(self) -> &'static str {
-        self.name()
+    fn name(self) -> &'static str {
+        match self {
+            State::Instantiated => "Instantiated",
+            State::ConfigurationMode => "ConfigurationMode",
+            State::InitializationMode => "InitializationMode",
+            State::StepMode => "StepMode",
+            State::Terminated => "Terminated",
+            State::Error => "Error",
+            State::Fatal => "Fatal",
+        }
     }
 }
 
-const I: u8 = State::Instantiated.bit();
-const C: u8 = State::ConfigurationMode.bit();
-const IM: u8 = State::InitializationMode.bit();
-const S: u8 = State::StepMode.bit();
-const T: u8 = State::Terminated.bit();
-const E: u8 = State::Error.bit();
-const F: u8 = State::Fatal.bit();
+const I: u8 = 1 << State::Instantiated as u8;
+const C: u8 = 1 << State::ConfigurationMode as u8;
+const IM: u8 = 1 << State::InitializationMode as u8;
+const S: u8 = 1 << State::StepMode as u8;
+const T: u8 = 1 << State::Terminated as u8;
+const E: u8 = 1 << State::Error as u8;
+const F: u8 = 1 << State::Fatal as u8;
 /// Every state but Fatal: where a function that is not offered may be called, to be answered
 /// with a logged "not supported".
 const LIVE: u8 = I | C | IM | S | T | E;
 
-/// An exported function: its C name and the states in which it may be called.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Func {
-    /// C name, e.g. `fmi3DoStep`.
-    pub name: &'static str,
-    /// Allowed states, one [`State::bit`] each.
-    pub allowed: u8,
-}
-
-impl Func {
-    /// Whether the function may be called in `s`.
-    pub fn allows(&self, s: State) -> bool {
-        self.allowed & s.bit() != 0
-    }
-}
+/// An exported FMI 3.0 function and the states in which it may be called.
+pub type Func = Function<State>;
 
 funcs! {
     SET_DEBUG_LOGGING = "fmi3SetDebugLogging": LIVE;

@@ -392,7 +392,7 @@ pub fn default_step(n: usize) -> Option<(f64, f64)> {
 
 /// Contents of `resources/sstruct.cfg` for the FMU stamped `stamp`: `links = N`, then the GUID,
 /// the build id and the defaults' substep computed at packaging (read back by
-/// `fmi::resource::parse`; `h_int` in Rust's shortest round-trip form, so it parses back exactly).
+/// `fmi2::resource::parse`; `h_int` in Rust's shortest round-trip form, so it parses back exactly).
 pub fn resource_cfg(stamp: &Stamp) -> String {
     format!(
         "links = {}\n\

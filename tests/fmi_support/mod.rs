@@ -6,8 +6,8 @@
 #![allow(dead_code)] // each test file uses a different part of the harness
 
 use sstruct::description;
-use sstruct::fmi::functions::*;
-use sstruct::fmi::types::*;
+use sstruct::fmi2::functions::*;
+use sstruct::fmi2::types::*;
 use sstruct::variables::Table;
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::{c_char, c_int, c_ulong};

@@ -14,135 +14,18 @@
 // the importer guarantees they are valid for the stated lengths; each is checked for NULL here.
 #![allow(clippy::missing_safety_doc)]
 
-use super::component::{CallResult, Component, Outcome, COMPONENT_MAGIC};
-use super::log::{Category, Logger};
+use super::component::Component;
 use super::machine::{self as m, FmiState, Func};
-use super::state::{self, MachineState, Snapshot};
 use super::types::*;
+use crate::fmi::entry::{
+    free_instance, free_snapshot, guarded, instantiate, opt_str, out, set_debug_logging, shown,
+    slice, slice_mut, snapshot, store, unsupported, write_serialized,
+};
+use crate::fmi::log::Sink;
+use crate::fmi::session::{CallResult, Outcome};
+use crate::fmi::state;
 use crate::variables::VarType;
-use std::ffi::CStr;
 use std::os::raw::c_char;
-use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::ptr;
-
-/// The text of a panic payload.
-pub(crate) fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        (*s).to_string()
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic payload".to_string()
-    }
-}
-
-/// What the shared shape of an entry point ([`guarded`]) needs of an instance: FMI 2.0's
-/// [`Component`] or FMI 3.0's instance, each with its own state machine.
-pub(crate) trait Guarded {
-    /// An exported function with the states in which it may be called.
-    type Func: Copy;
-    /// Tag stored first in every live instance (the struct is `repr(C)`).
-    const MAGIC: u64;
-    /// The function that frees an instance, named in the message of a fatal error.
-    const FREE: &'static str;
-    /// The C name of `f`.
-    fn name_of(f: Self::Func) -> &'static str;
-    /// The instance's logger.
-    fn logger(&self) -> &Logger;
-    /// `Err` with the reason when `f` may not be called in the current state.
-    fn check_state(&self, f: Self::Func) -> Result<(), String>;
-    /// Enters the Error state (unless Fatal), or the Fatal state.
-    fn fail(&mut self, fatal: bool);
-}
-
-/// The instance of type `C` behind `c`, if `c` is non-NULL and tagged as one.
-pub(crate) unsafe fn tagged<'a, C: Guarded>(c: *mut std::os::raw::c_void) -> Option<&'a mut C> {
-    // SAFETY: `c` came from the instantiate function (a boxed `C`, `repr(C)` with its tag
-    // first) unless the importer broke the contract; only the tag is read before it is trusted,
-    // which catches an FMU state (also tagged first), an instance of the other FMI version or a
-    // freed instance passed by mistake.
-    if c.is_null() || *(c as *const u64) != C::MAGIC {
-        return None;
-    }
-    (c as *mut C).as_mut()
-}
-
-/// The shape of every entry point that takes an instance (see the module doc), for either FMI
-/// version: tag check, `catch_unwind`, state check, the safe body, its `Result` mapped to a
-/// status (the same numbers in FMI 2.0 and 3.0) with the reason logged.
-pub(crate) unsafe fn guarded<C: Guarded>(
-    c: *mut std::os::raw::c_void,
-    f: C::Func,
-    args: impl FnOnce() -> String,
-    body: impl FnOnce(&mut C) -> CallResult,
-) -> fmi2Status {
-    let Some(comp) = tagged::<C>(c) else {
-        return fmi2Error;
-    };
-    let name = C::name_of(f);
-    let result = catch_unwind(AssertUnwindSafe(|| {
-        comp.logger().call(|| format!("{name}({})", args()));
-        comp.check_state(f)?;
-        body(comp)
-    }));
-    match result {
-        Ok(Ok(Outcome::Ok)) => fmi2OK,
-        Ok(Ok(Outcome::Warning(msg))) => {
-            comp.logger().status(fmi2Warning, &format!("{name}: {msg}"));
-            fmi2Warning
-        }
-        Ok(Ok(Outcome::Discard(msg))) => {
-            comp.logger().status(fmi2Discard, &format!("{name}: {msg}"));
-            fmi2Discard
-        }
-        Ok(Err(msg)) => {
-            comp.fail(false);
-            comp.logger().status(fmi2Error, &format!("{name}: {msg}"));
-            fmi2Error
-        }
-        Err(payload) => {
-            comp.fail(true);
-            let msg = format!(
-                "{name}: internal error, the instance is unusable (only {}): {}",
-                C::FREE,
-                panic_text(payload.as_ref())
-            );
-            comp.logger().status(fmi2Fatal, &msg);
-            fmi2Fatal
-        }
-    }
-}
-
-impl Guarded for Component {
-    type Func = Func;
-    const MAGIC: u64 = COMPONENT_MAGIC;
-    const FREE: &'static str = "fmi2FreeInstance";
-    fn name_of(f: Func) -> &'static str {
-        f.name
-    }
-    fn logger(&self) -> &Logger {
-        &self.log
-    }
-    fn check_state(&self, f: Func) -> Result<(), String> {
-        if f.allows(self.state) {
-            Ok(())
-        } else {
-            Err(format!("illegal call in state {}", self.state.name()))
-        }
-    }
-    fn fail(&mut self, fatal: bool) {
-        if fatal {
-            self.state = FmiState::Fatal;
-        } else if self.state != FmiState::Fatal {
-            self.state = FmiState::Error;
-        }
-    }
-}
-
-/// The instance behind `c`, if `c` is non-NULL and tagged as one.
-unsafe fn component<'a>(c: fmi2Component) -> Option<&'a mut Component> {
-    tagged::<Component>(c)
-}
 
 /// The shape of every FMI 2.0 entry point that takes an instance (see the module doc and
 /// [`guarded`]). `args` builds the `logCalls` text only when call logging is on.
@@ -153,125 +36,6 @@ pub unsafe fn with_component(
     body: impl FnOnce(&mut Component) -> CallResult,
 ) -> fmi2Status {
     guarded::<Component>(c, f, args, body)
-}
-
-/// `n` elements at `p`, which may be NULL only when `n = 0`.
-pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
-    if n == 0 {
-        Ok(&[])
-    } else if p.is_null() {
-        Err(format!("{what} is NULL but its length is {n}"))
-    } else {
-        // SAFETY: the importer provides `n` valid elements at `p` (FMI contract).
-        Ok(std::slice::from_raw_parts(p, n))
-    }
-}
-
-/// `n` writable elements at `p`, which may be NULL only when `n = 0`.
-pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> CallResult<&'a mut [T]> {
-    if n == 0 {
-        Ok(&mut [])
-    } else if p.is_null() {
-        Err(format!("{what} is NULL but its length is {n}"))
-    } else {
-        // SAFETY: as for `slice`, writable.
-        Ok(std::slice::from_raw_parts_mut(p, n))
-    }
-}
-
-/// The writable target of an out-pointer.
-pub(crate) unsafe fn out<'a, T>(p: *mut T, what: &str) -> CallResult<&'a mut T> {
-    p.as_mut().ok_or_else(|| format!("{what} is NULL"))
-}
-
-/// A C string argument, or `None` for NULL (invalid UTF-8 replaced).
-pub(crate) unsafe fn opt_str(p: fmi2String) -> Option<String> {
-    if p.is_null() {
-        None
-    } else {
-        // SAFETY: a non-NULL `fmi2String` is NUL-terminated (FMI contract).
-        Some(CStr::from_ptr(p).to_string_lossy().into_owned())
-    }
-}
-
-/// A string argument for a log message: quoted, or `NULL`.
-pub(crate) fn shown(s: &Option<String>) -> String {
-    s.as_ref()
-        .map_or("NULL".to_string(), |s| format!("\"{s}\""))
-}
-
-/// The snapshot behind an `FMUstate`, if tagged as one of machine `S`.
-pub(crate) unsafe fn snapshot<'a, S: MachineState>(
-    s: *mut std::os::raw::c_void,
-) -> CallResult<&'a mut Snapshot<S>> {
-    if s.is_null() {
-        return Err("FMUstate is NULL".into());
-    }
-    // SAFETY: as for `tagged`: only the leading tag is read before the pointer is trusted.
-    if *(s as *const u64) != S::SNAPSHOT_MAGIC {
-        return Err("FMUstate is not an FMU state of this FMU (or was freed)".into());
-    }
-    (s as *mut Snapshot<S>)
-        .as_mut()
-        .ok_or_else(|| "FMUstate is NULL".into())
-}
-
-/// Stores `snap` in `*target`: overwrites the state there if any, else allocates one.
-pub(crate) unsafe fn store<S: MachineState>(
-    target: *mut *mut std::os::raw::c_void,
-    snap: Snapshot<S>,
-) -> CallResult {
-    let target = out(target, "FMUstate")?;
-    if target.is_null() {
-        *target = Box::into_raw(Box::new(snap)) as *mut std::os::raw::c_void;
-    } else {
-        *snapshot::<S>(*target)? = snap;
-    }
-    Ok(Outcome::Ok)
-}
-
-/// Frees the snapshot at `*target` and sets it to NULL (NULL is ignored).
-pub(crate) unsafe fn free_snapshot<S: MachineState>(
-    target: *mut *mut std::os::raw::c_void,
-) -> CallResult {
-    let Some(target) = target.as_mut() else {
-        return Ok(Outcome::Ok);
-    };
-    if target.is_null() {
-        return Ok(Outcome::Ok);
-    }
-    let snap = snapshot::<S>(*target)?;
-    snap.magic = 0;
-    // SAFETY: a tagged snapshot was made by `store` with `Box::into_raw`.
-    drop(Box::from_raw(*target as *mut Snapshot<S>));
-    *target = ptr::null_mut();
-    Ok(Outcome::Ok)
-}
-
-/// Writes the serialized state `bytes` into the importer's buffer of `size` bytes at
-/// `buffer` (`serializedState`), the rest zeroed; a buffer smaller than the state is refused, naming
-/// `size_fn`, the function that tells the size needed.
-pub(crate) unsafe fn write_serialized(
-    bytes: &[u8],
-    buffer: *mut u8,
-    size: usize,
-    size_fn: &str,
-) -> CallResult {
-    if size < bytes.len() {
-        return Err(format!(
-            "size = {size} bytes is too small, the state needs {} ({size_fn})",
-            bytes.len()
-        ));
-    }
-    let dst = slice_mut(buffer, size, "serializedState")?;
-    dst[..bytes.len()].copy_from_slice(bytes);
-    dst[bytes.len()..].fill(0);
-    Ok(Outcome::Ok)
-}
-
-/// Shared message of the functions this FMU does not provide.
-pub(crate) fn unsupported(what: &str) -> CallResult {
-    Err(format!("not supported: {what}"))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -303,20 +67,12 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
         m::SET_DEBUG_LOGGING,
         || format!("loggingOn = {loggingOn}, nCategories = {nCategories}"),
         |comp| {
-            let names = slice(categories, nCategories, "categories")?
-                .iter()
-                .map(|&p| opt_str(p).ok_or("a category is NULL"))
-                .collect::<Result<Vec<String>, _>>()?;
-            let unknown = comp.log.set_debug_logging(loggingOn != fmi2False, &names);
-            if unknown.is_empty() {
-                Ok(Outcome::Ok)
-            } else {
-                Ok(Outcome::Warning(format!(
-                    "unknown log categories ignored: {}; this FMU has {}",
-                    unknown.join(", "),
-                    Category::names()
-                )))
-            }
+            set_debug_logging(
+                &mut comp.core.log,
+                loggingOn != fmi2False,
+                categories,
+                nCategories,
+            )
         },
     )
 }
@@ -339,67 +95,45 @@ pub unsafe extern "C" fn fmi2Instantiate(
     // SAFETY: a non-NULL `functions` points at a valid struct for the duration of the call;
     // it is copied by value and the pointer is not kept.
     let callbacks = functions.as_ref().copied();
-    let r = catch_unwind(|| {
-        let name = opt_str(instanceName);
-        let guid = opt_str(fmuGUID);
-        let location = opt_str(fmuResourceLocation);
-        let log = Logger::new(
-            callbacks,
-            name.as_deref().unwrap_or("sstruct"),
-            loggingOn != fmi2False,
-        );
-        log.call(|| {
-            format!(
-                "fmi2Instantiate(instanceName = {}, fmuType = {fmuType}, fmuGUID = {}, \
-                 fmuResourceLocation = {}, visible = {visible}, loggingOn = {loggingOn})",
-                shown(&name),
-                shown(&guid),
-                shown(&location)
-            )
-        });
-        let result = if callbacks.is_none() {
-            Err("functions (the callback struct) is NULL".to_string())
-        } else {
+    let sink = callbacks.map(|cb| Sink::Fmi2 {
+        environment: cb.componentEnvironment,
+        logger: cb.logger,
+    });
+    instantiate(
+        "fmi2Instantiate",
+        sink,
+        instanceName,
+        loggingOn != fmi2False,
+        |name, log| {
+            let guid = opt_str(fmuGUID);
+            let location = opt_str(fmuResourceLocation);
+            log.call(|| {
+                format!(
+                    "fmi2Instantiate(instanceName = {}, fmuType = {fmuType}, fmuGUID = {}, \
+                     fmuResourceLocation = {}, visible = {visible}, loggingOn = {loggingOn})",
+                    shown(&name.map(str::to_string)),
+                    shown(&guid),
+                    shown(&location)
+                )
+            });
+            if callbacks.is_none() {
+                return Err("functions (the callback struct) is NULL".to_string());
+            }
             Component::instantiate(
-                name.as_deref(),
+                name,
                 fmuType == fmi2CoSimulation,
                 guid.as_deref(),
                 location.as_deref(),
                 log.clone(),
             )
-        };
-        match result {
-            Ok(comp) => Box::into_raw(Box::new(comp)) as fmi2Component,
-            Err(msg) => {
-                log.log(
-                    fmi2Error,
-                    Category::Error,
-                    &format!("fmi2Instantiate: {msg}; no instance was created"),
-                );
-                ptr::null_mut()
-            }
-        }
-    });
-    r.unwrap_or_else(|payload| {
-        let msg = format!(
-            "fmi2Instantiate: internal error, no instance was created: {}",
-            panic_text(payload.as_ref())
-        );
-        let _ = catch_unwind(|| Logger::new(callbacks, "sstruct", false).status(fmi2Fatal, &msg));
-        ptr::null_mut()
-    })
+        },
+    )
 }
 
 /// `fmi2FreeInstance`: destroys the instance, in any state; NULL is ignored.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    let Some(comp) = component(c) else { return };
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        comp.log.call(|| "fmi2FreeInstance()".to_string());
-        comp.magic = 0;
-        // SAFETY: `c` is the box made by `fmi2Instantiate`; it is not used after this.
-        drop(Box::from_raw(c as *mut Component));
-    }));
+    free_instance::<Component>(c)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -532,7 +266,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
 fn no_strings(comp: &Component, vrs: &[fmi2ValueReference]) -> CallResult {
     match vrs.first() {
         None => Ok(Outcome::Ok),
-        Some(&vr) => match comp.inst.table().by_vr(vr) {
+        Some(&vr) => match comp.core.inst.table().by_vr(vr) {
             Ok(v) => Err(format!(
                 "variable {} (vr {vr}) is {:?}, not String (this FMU has no String variables)",
                 v.name(),
@@ -660,7 +394,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     with_component(c, m::GET_FMU_STATE, String::new, |comp| {
-        store(FMUstate, comp.snapshot())
+        store(FMUstate, comp.core.snapshot())
     })
 }
 
@@ -669,7 +403,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
     with_component(c, m::SET_FMU_STATE, String::new, |comp| {
         let snap = snapshot::<FmiState>(FMUstate)?;
-        comp.restore(snap)?;
+        comp.core.restore(snap)?;
         Ok(Outcome::Ok)
     })
 }
@@ -739,7 +473,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
         || format!("size = {size}"),
         |comp| {
             let bytes = slice(serializedState as *const u8, size, "serializedState")?;
-            let snap = state::deserialize::<FmiState>(bytes, &comp.defaults, &comp.guid)
+            let snap = state::deserialize::<FmiState>(bytes, &comp.core.defaults, &comp.guid)
                 .map_err(|e| format!("cannot deserialize the FMU state: {e}"))?;
             store(FMUstate, snap)
         },
@@ -883,7 +617,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
             let value = out(value, "value")?;
             match s {
             fmi2LastSuccessfulTime => {
-                *value = comp.last_successful_time;
+                *value = comp.core.last_successful_time;
                 Ok(Outcome::Ok)
             }
             _ => Err(format!(
@@ -965,9 +699,11 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 mod tests {
     use super::*;
     use crate::description;
+    use crate::fmi::log::Logger;
+    use std::ptr;
 
     fn component() -> Box<Component> {
-        let log = Logger::new(None, "t", false);
+        let log = Logger::with_sink(None, "t", false);
         let comp = Component::instantiate(Some("t"), true, Some(&description::guid(6)), None, log);
         Box::new(comp.expect("instantiate"))
     }
@@ -978,11 +714,11 @@ mod tests {
         unsafe {
             let st = with_component(c, m::RESET, String::new, |_| panic!("boom"));
             assert_eq!(st, fmi2Fatal);
-            assert_eq!((*(c as *mut Component)).state, FmiState::Fatal);
+            assert_eq!((*(c as *mut Component)).core.state, FmiState::Fatal);
             // everything but freeing is now refused, and the state stays Fatal
             assert_eq!(fmi2Reset(c), fmi2Error);
             assert_eq!(fmi2EnterInitializationMode(c), fmi2Error);
-            assert_eq!((*(c as *mut Component)).state, FmiState::Fatal);
+            assert_eq!((*(c as *mut Component)).core.state, FmiState::Fatal);
             let mut s: fmi2FMUstate = ptr::null_mut();
             assert_eq!(fmi2FreeFMUstate(c, &mut s), fmi2OK);
             fmi2FreeInstance(c);
