@@ -677,3 +677,143 @@ fn getters_in_the_error_state_read_the_last_good_state() {
         fmu.last().message
     );
 }
+
+/// Issue 16 item 5: after a refused input (T_r = NaN, the step discarded) every output stays
+/// readable in one call, as a master like FMPy reads them: the feedthrough ones (a_tip) as the
+/// last finite inputs give them, with one warning; inputs read back as set.
+#[test]
+fn outputs_read_in_one_call_after_a_discard_use_the_last_finite_inputs() {
+    let fmu = Fmu::new(6);
+    fmu.init(0.0, None);
+    assert_eq!(fmu.set_real("T_r", 0.5), fmi2OK);
+    assert_eq!(fmu.step(0.0, 0.01), fmi2OK);
+    let outputs: Vec<u32> = fmu
+        .table
+        .iter()
+        .filter(|v| {
+            v.family.ty == sstruct::variables::VarType::Real
+                && v.family.causality == sstruct::variables::Causality::Output
+        })
+        .map(|v| v.vr)
+        .collect();
+    let read = |expect: fmi2Status| {
+        let mut out = vec![f64::NAN; outputs.len()];
+        let st = unsafe { fmi2GetReal(fmu.c, outputs.as_ptr(), outputs.len(), out.as_mut_ptr()) };
+        assert_eq!(st, expect, "{:?}", fmu.last());
+        out
+    };
+    let before = read(fmi2OK);
+    assert_eq!(fmu.set_real("T_r", f64::NAN), fmi2OK);
+    assert_eq!(fmu.step(0.01, 0.01), fmi2Discard);
+    // the first read explains itself once, naming the output and the refused input
+    let after = read(fmi2Warning);
+    let e = fmu.last();
+    assert_eq!(
+        (e.status, e.category.as_str()),
+        (fmi2Warning, "logStatusWarning")
+    );
+    assert!(
+        e.message.starts_with("fmi2GetReal: ")
+            && e.message.contains("after the discarded step")
+            && e.message.contains("T_r = NaN read as 0.5"),
+        "{}",
+        e.message
+    );
+    assert!(after.iter().all(|x| x.is_finite()), "{after:?}");
+    assert_eq!(bits(&after), bits(&before));
+    // later reads: the same values, no new warning
+    let entries = fmu.log().len();
+    assert_eq!(bits(&read(fmi2OK)), bits(&before));
+    assert_eq!(
+        fmu.get_real("a_tip"),
+        (fmi2OK, before[position(&fmu, &outputs, "a_tip")])
+    );
+    assert_eq!(fmu.log().len(), entries);
+    assert!(fmu.get_real("T_r").1.is_nan()); // an input reads back as set
+                                             // and after terminating too
+    unsafe { assert_eq!(fmi2Terminate(fmu.c), fmi2OK) };
+    assert_eq!(bits(&read(fmi2OK)), bits(&before));
+}
+
+fn position(fmu: &Fmu, vrs: &[u32], name: &str) -> usize {
+    vrs.iter().position(|&vr| vr == fmu.vr(name)).unwrap()
+}
+
+/// The same in FMI 3.0: a Discard leaves the instance in Step Mode, and one `fmi3GetFloat64`
+/// of every Float64 output then succeeds with the values of the last finite inputs.
+#[test]
+fn fmi3_outputs_read_in_one_call_after_a_discard_use_the_last_finite_inputs() {
+    use sstruct::fmi3::functions as f3;
+    use sstruct::fmi3::types::*;
+    use sstruct::variables3::{self as v3, Type3};
+    unsafe extern "C" fn logger(
+        _: *mut std::ffi::c_void,
+        _: c_int,
+        _: *const c_char,
+        _: *const c_char,
+    ) {
+    }
+    use std::os::raw::c_char;
+    let token = std::ffi::CString::new(sstruct::description3::token()).unwrap();
+    unsafe {
+        let inst = f3::fmi3InstantiateCoSimulation(
+            c"beam3".as_ptr(),
+            token.as_ptr(),
+            ptr::null(),
+            false,
+            false,
+            false,
+            false,
+            ptr::null(),
+            0,
+            ptr::null_mut(),
+            Some(logger),
+            None,
+        );
+        assert!(!inst.is_null());
+        let ok = |st: fmi3Status| assert_eq!(st, fmi3OK);
+        ok(f3::fmi3EnterInitializationMode(
+            inst, false, 0.0, 0.0, false, 0.0,
+        ));
+        ok(f3::fmi3ExitInitializationMode(inst));
+        let outputs: Vec<_> = v3::all()
+            .into_iter()
+            .filter(|v| v.is_output() && v.ty() == Type3::Float64)
+            .collect();
+        let vrs: Vec<u32> = outputs.iter().map(|v| v.vr).collect();
+        let n_values: usize = outputs.iter().map(|v| v.count(6)).sum();
+        let read = |expect: fmi3Status| {
+            let mut out = vec![f64::NAN; n_values];
+            let st = f3::fmi3GetFloat64(inst, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), n_values);
+            assert_eq!(st, expect);
+            out
+        };
+        let t_r = [v3::vr_of(sstruct::variables::Var::TR)];
+        let step = |t: f64| {
+            let (mut ev, mut term, mut early, mut last) = (true, true, true, f64::NAN);
+            let st = f3::fmi3DoStep(
+                inst, t, 0.01, false, &mut ev, &mut term, &mut early, &mut last,
+            );
+            (st, last)
+        };
+        ok(f3::fmi3SetFloat64(inst, t_r.as_ptr(), 1, [0.5].as_ptr(), 1));
+        assert_eq!(step(0.0), (fmi3OK, 0.01));
+        let before = read(fmi3OK);
+        ok(f3::fmi3SetFloat64(
+            inst,
+            t_r.as_ptr(),
+            1,
+            [f64::NAN].as_ptr(),
+            1,
+        ));
+        assert_eq!(step(0.01), (fmi3Discard, 0.01));
+        let after = read(fmi3Warning);
+        assert!(after.iter().all(|x| x.is_finite()));
+        assert_eq!(bits(&after), bits(&before));
+        assert_eq!(bits(&read(fmi3OK)), bits(&before));
+        // a finite input again: the next step goes on from the last good time
+        ok(f3::fmi3SetFloat64(inst, t_r.as_ptr(), 1, [0.5].as_ptr(), 1));
+        assert_eq!(step(0.01), (fmi3OK, 0.02));
+        f3::fmi3FreeInstance(inst);
+    }
+}

@@ -91,6 +91,29 @@ def test_getters_in_the_error_state_give_the_last_good_values(fmu):
     healthy_step(fmu)
 
 
+def test_outputs_read_in_one_call_after_a_discard_use_the_last_finite_inputs(fmu):
+    """Issue 16 item 5: after T_r = NaN is refused (fmi2Discard), FMPy reads every Real output
+    in one fmi2GetReal. It must not fail (a feedthrough output such as a_tip used to give
+    fmi2Error, so FMPy got none): each is finite and what the last finite input gives, i.e. the
+    values read before the NaN at the same (unchanged) state; the first read warns once."""
+    outputs = [n for n, v in fmu.variables.items() if v.type == "Real" and v.causality == "output"]
+    with Beam(fmu) as beam:
+        beam.initialize({"impactor": True})
+        beam.set(T_r=0.5)
+        beam.step_to(0.25)
+        before = beam.get_all(outputs)
+        beam.set(T_r=math.nan)
+        assert status_of(lambda: beam.slave.doStep(0.25, 1e-3)) == STATUS["Discard"]
+        after = beam.get_all(outputs)  # fmi2Warning at most, or FMPy would raise
+        assert np.all(np.isfinite(after)) and np.array_equal(before, after)
+        assert logged(beam, "T_r", "last finite inputs", at_least=STATUS["Warning"]), [
+            str(m) for m in beam.log
+        ]
+        assert np.array_equal(beam.get_all(outputs), before)
+        assert math.isnan(beam.get("T_r"))  # an input reads back as set
+    healthy_step(fmu)
+
+
 def test_invalid_parameter_is_refused_with_its_name(fmu):
     with Beam(fmu) as beam:
         beam.slave.setupExperiment(startTime=0.0)
