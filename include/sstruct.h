@@ -171,7 +171,9 @@ int sstruct_initialize(SstructModel *m);
 
 /**
  * Advances the model by `dt` (s) with the inputs as set held, in `ceil(dt/h_int)` equal RK4
- * substeps of at most `h_int`. `dt` must be finite and > 0 (`SSTRUCT_ERR_INVALID_VALUE`); the
+ * substeps of at most `h_int`. `dt` must be finite and > 0, and take at most 2^28 substeps times
+ * `N + 1` nodes, about a minute of work (`SSTRUCT_ERR_INVALID_VALUE`, the message naming the
+ * longest `dt` allowed); the
  * model must be initialised (`SSTRUCT_ERR_NOT_INITIALIZED`). On divergence
  * (`SSTRUCT_ERR_STEP_FAILED`) the state and time are those before the call, and so after any
  * failure the getters return the values of that last good state (inputs are always finite:

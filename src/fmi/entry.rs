@@ -7,7 +7,7 @@
 use super::log::{Category, Logger, Sink};
 use super::machine::{Function, MachineState};
 use super::session::{CallResult, Outcome, Session};
-use super::state::Snapshot;
+use super::state::{self, Snapshot};
 use super::{Status, DISCARD, ERROR, FATAL, OK, WARNING};
 use std::ffi::CStr;
 use std::os::raw::{c_char, c_void};
@@ -25,52 +25,53 @@ pub(crate) fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
     }
 }
 
-/// What the shared shape of an entry point ([`guarded`]) needs of an instance: FMI 2.0's
-/// [`crate::fmi2::component::Component`] or FMI 3.0's, each over a [`Session`] of its own state
-/// machine.
-pub(crate) trait Guarded {
-    /// The instance's state machine.
-    type State: MachineState;
-    /// Tag stored first in every live instance (the struct is `repr(C)`).
-    const MAGIC: u64;
-    /// The function that frees an instance, named in the message of a fatal error.
-    const FREE: &'static str;
-    /// The instance's session (state, logger, beam).
-    fn session(&mut self) -> &mut Session<Self::State>;
+/// An FMI instance as the importer holds it (`fmi2Component`, `fmi3Instance`): a tag, the
+/// [`Session`] of machine `S`, and the FMU's identity its FMU states carry, the GUID (FMI 2.0)
+/// or the instantiation token (FMI 3.0). Each face names it and adds its own methods
+/// ([`crate::fmi2::component::Component`], [`crate::fmi3::component::Component3`]).
+#[derive(Debug)]
+// repr(C): the tag is the first 8 bytes, so checking it reads inside any tagged allocation
+#[repr(C)]
+pub struct FmuInstance<S: MachineState> {
+    /// [`MachineState::INSTANCE_MAGIC`] while alive.
+    pub(crate) magic: u64,
+    /// Beam, FMI state, logger, experiment, last successful time.
+    pub(crate) core: Session<S>,
+    /// The GUID or instantiation token of this FMU.
+    pub(crate) id: String,
 }
 
-/// The instance of type `C` behind `c`, if `c` is non-NULL and tagged as one.
-pub(crate) unsafe fn tagged<'a, C: Guarded>(c: *mut c_void) -> Option<&'a mut C> {
+/// The instance of machine `S` behind `c`, if `c` is non-NULL and tagged as one.
+pub(crate) unsafe fn tagged<'a, S: MachineState>(c: *mut c_void) -> Option<&'a mut FmuInstance<S>> {
     // SAFETY: `c` came from the instantiate function (a boxed `C`, `repr(C)` with its tag
     // first) unless the importer broke the contract; only the tag is read before it is trusted,
     // which catches an FMU state (also tagged first), an instance of the other FMI version or a
     // freed instance passed by mistake.
-    if c.is_null() || *(c as *const u64) != C::MAGIC {
+    if c.is_null() || *(c as *const u64) != S::INSTANCE_MAGIC {
         return None;
     }
-    (c as *mut C).as_mut()
+    (c as *mut FmuInstance<S>).as_mut()
 }
 
 /// The shape of every entry point that takes an instance (see the module doc), for either FMI
 /// version: tag check, `catch_unwind`, state check, the safe body, its `Result` mapped to a
 /// status (the same numbers in FMI 2.0 and 3.0) with the reason logged.
-pub(crate) unsafe fn guarded<C: Guarded>(
+pub(crate) unsafe fn guarded<S: MachineState>(
     c: *mut c_void,
-    f: Function<C::State>,
+    f: Function<S>,
     args: impl FnOnce() -> String,
-    body: impl FnOnce(&mut C) -> CallResult,
+    body: impl FnOnce(&mut FmuInstance<S>) -> CallResult,
 ) -> Status {
-    let Some(comp) = tagged::<C>(c) else {
+    let Some(comp) = tagged::<S>(c) else {
         return ERROR;
     };
     let name = f.name;
     let result = catch_unwind(AssertUnwindSafe(|| {
-        let session = comp.session();
-        session.log.call(|| format!("{name}({})", args()));
-        session.check(f)?;
+        comp.core.log.call(|| format!("{name}({})", args()));
+        comp.core.check(f)?;
         body(comp)
     }));
-    let session = comp.session();
+    let session = &mut comp.core;
     match result {
         Ok(Ok(Outcome::Ok)) => OK,
         Ok(Ok(Outcome::Warning(msg))) => {
@@ -90,7 +91,7 @@ pub(crate) unsafe fn guarded<C: Guarded>(
             session.fail(true);
             let msg = format!(
                 "{name}: internal error, the instance is unusable (only {}): {}",
-                C::FREE,
+                S::FREE,
                 panic_text(payload.as_ref())
             );
             session.log.status(FATAL, &msg);
@@ -138,17 +139,13 @@ pub(crate) unsafe fn instantiate<C>(
 /// The shape of every free function (`fmi2FreeInstance`, `fmi3FreeInstance`): a NULL or
 /// foreign instance is ignored, the call logged, the tag cleared, the box dropped, a panic
 /// swallowed (there is no status to report it with).
-pub(crate) unsafe fn free_instance<C: Guarded>(c: *mut c_void) {
-    if tagged::<C>(c).is_none() {
-        return;
-    }
+pub(crate) unsafe fn free_instance<S: MachineState>(c: *mut c_void) {
+    let Some(comp) = tagged::<S>(c) else { return };
     let _ = catch_unwind(AssertUnwindSafe(|| {
+        comp.core.log.call(|| format!("{}()", S::FREE));
+        comp.magic = 0;
         // SAFETY: a tagged `c` is the box made by the instantiate function; not used after.
-        let mut comp = Box::from_raw(c as *mut C);
-        comp.session().log.call(|| format!("{}()", C::FREE));
-        // the tag is the first 8 bytes (`repr(C)`): cleared, so that a second free of the
-        // same pointer is refused where it can be
-        *(&mut *comp as *mut C as *mut u64) = 0;
+        drop(Box::from_raw(c as *mut FmuInstance<S>));
     }));
 }
 
@@ -291,4 +288,114 @@ pub(crate) unsafe fn write_serialized(
 /// Shared message of the functions this FMU does not provide.
 pub(crate) fn unsupported(what: &str) -> CallResult {
     Err(format!("not supported: {what}"))
+}
+
+/// Why the output-derivative getters fail: `maxOutputDerivativeOrder = 0` in both versions.
+pub(crate) const NO_OUTPUT_DERIVATIVES: &str =
+    "output derivatives are not provided (maxOutputDerivativeOrder = 0)";
+
+/// The `logCalls` text of a `DoStep`'s common arguments.
+pub(crate) fn step_args(t: f64, h: f64, no_set_prior: impl std::fmt::Display) -> String {
+    format!(
+        "currentCommunicationPoint = {t}, communicationStepSize = {h}, \
+         noSetFMUStatePriorToCurrentPoint = {no_set_prior}"
+    )
+}
+
+// ---------------------------------------------------------------------------------------------
+// The FMU-state functions, the same in both versions but for their names and states (`f`)
+
+/// `fmi2GetFMUstate`, `fmi3GetFMUState`: a copy of the instance's state in `*target` (a new one
+/// if NULL, else the given one overwritten).
+pub(crate) unsafe fn get_fmu_state<S: MachineState>(
+    c: *mut c_void,
+    f: Function<S>,
+    target: *mut *mut c_void,
+) -> Status {
+    guarded::<S>(c, f, String::new, |comp| {
+        store(target, comp.core.snapshot())
+    })
+}
+
+/// `fmi2SetFMUstate`, `fmi3SetFMUState`: restores a state taken from this FMU (at the same
+/// `N`), FMI state included.
+pub(crate) unsafe fn set_fmu_state<S: MachineState>(
+    c: *mut c_void,
+    f: Function<S>,
+    s: *mut c_void,
+) -> Status {
+    guarded::<S>(c, f, String::new, |comp| {
+        let snap = snapshot::<S>(s)?;
+        comp.core.restore(snap)?;
+        Ok(Outcome::Ok)
+    })
+}
+
+/// `fmi2FreeFMUstate`, `fmi3FreeFMUState`: frees `*target` and sets it to NULL (NULL is
+/// ignored).
+pub(crate) unsafe fn free_fmu_state<S: MachineState>(
+    c: *mut c_void,
+    f: Function<S>,
+    target: *mut *mut c_void,
+) -> Status {
+    guarded::<S>(c, f, String::new, |_| free_snapshot::<S>(target))
+}
+
+/// `fmi2SerializedFMUstateSize`, `fmi3SerializedFMUStateSize`: the size (bytes) of the
+/// serialized state `s`, into `*size`.
+pub(crate) unsafe fn serialized_fmu_state_size<S: MachineState>(
+    c: *mut c_void,
+    f: Function<S>,
+    s: *mut c_void,
+    size: *mut usize,
+) -> Status {
+    guarded::<S>(c, f, String::new, |comp| {
+        let bytes = state::serialize(snapshot::<S>(s)?, &comp.id)?;
+        *out(size, "size")? = bytes.len();
+        Ok(Outcome::Ok)
+    })
+}
+
+/// `fmi2SerializeFMUstate`, `fmi3SerializeFMUState`: writes the state `s` into the `size`
+/// bytes at `buffer` (at least what `size_fn` gives; the rest is zeroed).
+pub(crate) unsafe fn serialize_fmu_state<S: MachineState>(
+    c: *mut c_void,
+    f: Function<S>,
+    s: *mut c_void,
+    buffer: *mut u8,
+    size: usize,
+    size_fn: &str,
+) -> Status {
+    guarded::<S>(
+        c,
+        f,
+        || format!("size = {size}"),
+        |comp| {
+            let bytes = state::serialize(snapshot::<S>(s)?, &comp.id)?;
+            write_serialized(&bytes, buffer, size, size_fn)
+        },
+    )
+}
+
+/// `fmi2DeSerializeFMUstate`, `fmi3DeserializeFMUState`: rebuilds a state from the `size`
+/// bytes at `bytes` (written by the serialize function, possibly in another process) into
+/// `*target`; corrupt or foreign bytes, or a state of another `N`, are refused with the reason.
+pub(crate) unsafe fn deserialize_fmu_state<S: MachineState>(
+    c: *mut c_void,
+    f: Function<S>,
+    bytes: *const u8,
+    size: usize,
+    target: *mut *mut c_void,
+) -> Status {
+    guarded::<S>(
+        c,
+        f,
+        || format!("size = {size}"),
+        |comp| {
+            let bytes = slice(bytes, size, "serializedState")?;
+            let snap = state::deserialize::<S>(bytes, &comp.core.defaults, &comp.id)
+                .map_err(|e| format!("cannot deserialize the FMU state: {e}"))?;
+            store(target, snap)
+        },
+    )
 }

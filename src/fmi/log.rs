@@ -108,8 +108,9 @@ impl Logger {
         self.debug
     }
 
-    /// `fmi2SetDebugLogging`, `fmi3SetDebugLogging`: switches debug logging and enables `categories` (all when
-    /// empty). Returns the names that are not categories of this FMU (they are ignored).
+    /// `fmi2SetDebugLogging`, `fmi3SetDebugLogging`: switches debug logging and enables
+    /// `categories` (all when empty). Returns the names that are not categories of this FMU
+    /// (they are ignored).
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Vec<String> {
         self.debug = on;
         if categories.is_empty() {

@@ -7,9 +7,16 @@
 use std::marker::PhantomData;
 
 /// The states of one FMI version's machine, as the core needs them: their bit in a mask, their
-/// names, the Error and Fatal states every version has, and how an FMU-state record carries them
-/// ([`super::state`]).
+/// names, the Error and Fatal states every version has, how an FMU-state record carries them
+/// ([`super::state`]), and the tag and free function of that version's instances
+/// ([`super::entry::FmuInstance`]).
 pub trait MachineState: Copy + PartialEq + std::fmt::Debug {
+    /// Tag stored first in every live instance of this version, checked before an instance
+    /// pointer is used, so that a foreign or freed-and-reused pointer is refused rather than
+    /// misread where it can be.
+    const INSTANCE_MAGIC: u64;
+    /// The function that frees an instance, named in the message of a fatal error.
+    const FREE: &'static str;
     /// The sticky state after a call returned Error (getters, FMU state, reset, free only).
     const ERROR: Self;
     /// The state after a call returned Fatal (free only).

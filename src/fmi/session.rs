@@ -416,8 +416,27 @@ impl<S: MachineState> Session<S> {
     }
 }
 
+/// `Ok` if `ok`, else the refusal to set `name` (of family `f`) in state `state`, with `hint`
+/// on what can be set there.
+pub fn settable<S: MachineState>(
+    name: &str,
+    f: &Family,
+    state: S,
+    ok: bool,
+    hint: &str,
+) -> CallResult<()> {
+    if ok {
+        return Ok(());
+    }
+    Err(format!(
+        "{name} is {} and cannot be set in state {}{hint}",
+        kind_of(f),
+        state.name()
+    ))
+}
+
 /// What family `f` is, for a refusal to set it: "a constant", "an output", ...
-pub fn kind_of(f: &Family) -> &'static str {
+fn kind_of(f: &Family) -> &'static str {
     match (f.causality, f.variability) {
         (_, Variability::Constant) => "a constant",
         (Causality::Parameter, _) => "a fixed parameter",

@@ -1,7 +1,6 @@
 //! FMU states (`fmi2GetFMUstate`, `fmi3GetFMUState` …), the same for both FMI versions: an
-//! in-memory [`Snapshot`] of everything an instance's
-//! future depends on, and its serialization in a versioned, explicit, pointer-free byte format
-//! that restores in another process.
+//! in-memory [`Snapshot`] of everything an instance's future depends on, and its serialization
+//! in a versioned, explicit, pointer-free byte format that restores in another process.
 //!
 //! **Format, version 2** (all integers and reals little-endian; reals IEEE 754 binary64):
 //!

@@ -1,43 +1,24 @@
 //! One FMI 2.0 instance: the core's [`Session`] (beam, state, logger, experiment, last
-//! successful time) for the FMI 2.0 machine, plus the GUID, and the safe methods the exported
+//! successful time) for the FMI 2.0 machine, plus the GUID ([`FmuInstance`]), and the safe
+//! methods the exported
 //! functions call. Every method returns a `Result`; the `Err` text is logged by the caller and
 //! puts the instance in the Error state.
 
 use super::machine::FmiState;
 use super::resource;
 use crate::description;
-use crate::fmi::entry::Guarded;
+use crate::fmi::entry::FmuInstance;
 use crate::fmi::log::Logger;
-use crate::fmi::machine::MachineState;
-use crate::fmi::session::{kind_of, CallResult, Outcome, Session};
+use crate::fmi::session::{settable, CallResult, Outcome, Session};
 use crate::model::params::{Params, DEFAULT_LINKS};
 use crate::variables::{Causality, Initial, VarType, Variability, Variable};
 
-/// Tag stored first in every [`Component`], checked before an `fmi2Component` is used, so that a
-/// foreign or freed-and-reused pointer is refused rather than misread where it can be.
+/// Tag stored first in every [`Component`] ([`MachineState::INSTANCE_MAGIC`]).
 pub const COMPONENT_MAGIC: u64 = 0x5353_5452_5543_5446; // "SSTRUCTF"
 
-/// An FMI 2.0 instance (see the module doc).
-#[derive(Debug)]
-// repr(C): the tag is the first 8 bytes, so checking it reads inside any tagged allocation
-#[repr(C)]
-pub struct Component {
-    /// [`COMPONENT_MAGIC`] while alive.
-    pub(crate) magic: u64,
-    /// Beam, FMI 2.0 state, logger, experiment, last successful time.
-    pub(crate) core: Session<FmiState>,
-    /// The GUID of this FMU, `description::guid(n)` (as recorded in its resources).
-    pub(crate) guid: String,
-}
-
-impl Guarded for Component {
-    type State = FmiState;
-    const MAGIC: u64 = COMPONENT_MAGIC;
-    const FREE: &'static str = "fmi2FreeInstance";
-    fn session(&mut self) -> &mut Session<FmiState> {
-        &mut self.core
-    }
-}
+/// An FMI 2.0 instance (see the module doc): the core's instance for the FMI 2.0 machine, its
+/// identity the GUID.
+pub type Component = FmuInstance<FmiState>;
 
 impl Component {
     /// `fmi2Instantiate`: checks the interface type, the instance name, the resources and the
@@ -97,7 +78,7 @@ impl Component {
         Ok(Component {
             magic: COMPONENT_MAGIC,
             core: Session::new(n, defaults, FmiState::Instantiated, log),
-            guid: expected,
+            id: expected,
         })
     }
 
@@ -182,19 +163,11 @@ impl Component {
             FmiState::StepComplete => input,
             _ => false,
         };
-        if ok {
-            return Ok(());
-        }
-        Err(format!(
-            "{} is {} and cannot be set in state {}{}",
-            v.name(),
-            kind_of(&f),
-            self.core.state.name(),
-            match self.core.state {
-                FmiState::StepComplete => " (only inputs can)",
-                _ => " (only inputs and parameters with initial=\"exact\" can)",
-            }
-        ))
+        let hint = match self.core.state {
+            FmiState::StepComplete => " (only inputs can)",
+            _ => " (only inputs and parameters with initial=\"exact\" can)",
+        };
+        settable(&v.name(), f, self.core.state, ok, hint)
     }
 
     /// Writes variables of type `ty` from reals; stops at the first refused one.

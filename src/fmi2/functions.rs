@@ -18,12 +18,12 @@ use super::component::Component;
 use super::machine::{self as m, FmiState, Func};
 use super::types::*;
 use crate::fmi::entry::{
-    free_instance, free_snapshot, guarded, instantiate, opt_str, out, set_debug_logging, shown,
-    slice, slice_mut, snapshot, store, unsupported, write_serialized,
+    deserialize_fmu_state, free_fmu_state, free_instance, get_fmu_state, guarded, instantiate,
+    opt_str, out, serialize_fmu_state, serialized_fmu_state_size, set_debug_logging, set_fmu_state,
+    shown, slice, slice_mut, step_args, unsupported, NO_OUTPUT_DERIVATIVES,
 };
 use crate::fmi::log::Sink;
 use crate::fmi::session::{CallResult, Outcome};
-use crate::fmi::state;
 use crate::variables::VarType;
 use std::os::raw::c_char;
 
@@ -35,7 +35,7 @@ pub unsafe fn with_component(
     args: impl FnOnce() -> String,
     body: impl FnOnce(&mut Component) -> CallResult,
 ) -> fmi2Status {
-    guarded::<Component>(c, f, args, body)
+    guarded::<FmiState>(c, f, args, body)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -133,7 +133,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
 /// `fmi2FreeInstance`: destroys the instance, in any state; NULL is ignored.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    free_instance::<Component>(c)
+    free_instance::<FmiState>(c)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -393,19 +393,13 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    with_component(c, m::GET_FMU_STATE, String::new, |comp| {
-        store(FMUstate, comp.core.snapshot())
-    })
+    get_fmu_state::<FmiState>(c, m::GET_FMU_STATE, FMUstate)
 }
 
 /// `fmi2SetFMUstate`: restores a state taken from this FMU, FMI state included.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    with_component(c, m::SET_FMU_STATE, String::new, |comp| {
-        let snap = snapshot::<FmiState>(FMUstate)?;
-        comp.core.restore(snap)?;
-        Ok(Outcome::Ok)
-    })
+    set_fmu_state::<FmiState>(c, m::SET_FMU_STATE, FMUstate)
 }
 
 /// `fmi2FreeFMUstate`: frees `*FMUstate` and sets it to NULL (NULL is ignored).
@@ -414,9 +408,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    with_component(c, m::FREE_FMU_STATE, String::new, |_| {
-        free_snapshot::<FmiState>(FMUstate)
-    })
+    free_fmu_state::<FmiState>(c, m::FREE_FMU_STATE, FMUstate)
 }
 
 /// `fmi2SerializedFMUstateSize`: the size (bytes) of the serialized state.
@@ -426,11 +418,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     FMUstate: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    with_component(c, m::SERIALIZED_FMU_STATE_SIZE, String::new, |comp| {
-        let bytes = state::serialize(snapshot::<FmiState>(FMUstate)?, &comp.guid)?;
-        *out(size, "size")? = bytes.len();
-        Ok(Outcome::Ok)
-    })
+    serialized_fmu_state_size::<FmiState>(c, m::SERIALIZED_FMU_STATE_SIZE, FMUstate, size)
 }
 
 /// `fmi2SerializeFMUstate`: writes the state into `serializedState` (at least the size given
@@ -442,19 +430,13 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serializedState: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    with_component(
+    serialize_fmu_state::<FmiState>(
         c,
         m::SERIALIZE_FMU_STATE,
-        || format!("size = {size}"),
-        |comp| {
-            let bytes = state::serialize(snapshot::<FmiState>(FMUstate)?, &comp.guid)?;
-            write_serialized(
-                &bytes,
-                serializedState as *mut u8,
-                size,
-                "fmi2SerializedFMUstateSize",
-            )
-        },
+        FMUstate,
+        serializedState as *mut u8,
+        size,
+        "fmi2SerializedFMUstateSize",
     )
 }
 
@@ -467,16 +449,12 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    with_component(
+    deserialize_fmu_state::<FmiState>(
         c,
         m::DESERIALIZE_FMU_STATE,
-        || format!("size = {size}"),
-        |comp| {
-            let bytes = slice(serializedState as *const u8, size, "serializedState")?;
-            let snap = state::deserialize::<FmiState>(bytes, &comp.core.defaults, &comp.guid)
-                .map_err(|e| format!("cannot deserialize the FMU state: {e}"))?;
-            store(FMUstate, snap)
-        },
+        serializedState as *const u8,
+        size,
+        FMUstate,
     )
 }
 
@@ -539,7 +517,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
         c,
         m::GET_REAL_OUTPUT_DERIVATIVES,
         || format!("nvr = {nvr}"),
-        |_| unsupported("output derivatives are not provided (maxOutputDerivativeOrder = 0)"),
+        |_| unsupported(NO_OUTPUT_DERIVATIVES),
     )
 }
 
@@ -559,10 +537,10 @@ pub unsafe extern "C" fn fmi2DoStep(
         c,
         m::DO_STEP,
         || {
-            format!(
-                "currentCommunicationPoint = {currentCommunicationPoint}, communicationStepSize = \
-                 {communicationStepSize}, noSetFMUStatePriorToCurrentPoint = \
-                 {noSetFMUStatePriorToCurrentPoint}"
+            step_args(
+                currentCommunicationPoint,
+                communicationStepSize,
+                noSetFMUStatePriorToCurrentPoint,
             )
         },
         |comp| comp.do_step(currentCommunicationPoint, communicationStepSize),

@@ -1,7 +1,7 @@
 //! The FMI 2.0 Co-Simulation state machine (of the shape [`crate::fmi::machine`]): the states of
 //! an instance and, for every function, the set of states in which it may be called (a bitmask,
-//! like Reference-FMUs' `MASK_fmi2*`, `src/fmi2Functions.c`; FMI-NOTES §6). Steps are synchronous, so StepInProgress and
-//! StepCanceled never occur and are not represented.
+//! like Reference-FMUs' `MASK_fmi2*`, `src/fmi2Functions.c`; FMI-NOTES §6). Steps are
+//! synchronous, so StepInProgress and StepCanceled never occur and are not represented.
 
 use crate::fmi::machine::{funcs, Function, MachineState};
 
@@ -43,6 +43,8 @@ impl FmiState {
 }
 
 impl MachineState for FmiState {
+    const INSTANCE_MAGIC: u64 = super::component::COMPONENT_MAGIC;
+    const FREE: &'static str = "fmi2FreeInstance";
     const ERROR: Self = FmiState::Error;
     const FATAL: Self = FmiState::Fatal;
     const SNAPSHOT_MAGIC: u64 = SNAPSHOT_MAGIC;

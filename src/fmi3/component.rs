@@ -10,38 +10,21 @@
 
 use super::machine::State;
 use crate::description3;
-use crate::fmi::entry::Guarded;
+use crate::fmi::entry::FmuInstance;
 use crate::fmi::log::Logger;
 use crate::fmi::machine::MachineState;
-use crate::fmi::session::{kind_of, CallResult, Outcome, Session};
+use crate::fmi::session::{settable, CallResult, Outcome, Session};
 use crate::model::params::{Params, DEFAULT_LINKS};
 use crate::variables::{Causality, Initial, Shape, Variability, Variable};
 use crate::variables3::{self as v3, Kind3, Type3, Variable3, MAX_FMI3_LINKS};
 
-/// Tag stored first in every [`Component3`].
+/// Tag stored first in every [`Component3`] ([`MachineState::INSTANCE_MAGIC`]).
 pub const COMPONENT3_MAGIC: u64 = 0x5353_5452_5543_3346; // "SSTRUC3F"
 
-/// An FMI 3.0 instance (see the module doc).
-#[derive(Debug)]
-#[repr(C)]
-pub struct Component3 {
-    /// [`COMPONENT3_MAGIC`] while alive.
-    pub(crate) magic: u64,
-    /// Beam for the configured `N` (with MODEL.md's defaults for it), FMI 3.0 state, logger,
-    /// experiment, last successful time.
-    pub(crate) core: Session<State>,
-    /// The instantiation token of the description, [`description3::token`].
-    pub(crate) token: String,
-}
-
-impl Guarded for Component3 {
-    type State = State;
-    const MAGIC: u64 = COMPONENT3_MAGIC;
-    const FREE: &'static str = "fmi3FreeInstance";
-    fn session(&mut self) -> &mut Session<State> {
-        &mut self.core
-    }
-}
+/// An FMI 3.0 instance (see the module doc): the core's instance for the FMI 3.0 machine
+/// (its beam for the configured `N`), its identity the instantiation token
+/// ([`description3::token`]).
+pub type Component3 = FmuInstance<State>;
 
 /// The values of the variables `vrs` in one call: each variable and where its values start.
 type Layout = Vec<(Variable3, usize)>;
@@ -81,7 +64,7 @@ impl Component3 {
                 State::Instantiated,
                 log,
             ),
-            token: expected,
+            id: expected,
         })
     }
 
@@ -250,20 +233,12 @@ impl Component3 {
             State::StepMode => input,
             _ => false,
         };
-        if ok {
-            return Ok(());
-        }
-        Err(format!(
-            "{} is {} and cannot be set in state {}{}",
-            v.name(),
-            kind_of(f),
-            self.core.state.name(),
-            match self.core.state {
-                State::ConfigurationMode => " (only the structural parameters N, N_joints can)",
-                State::StepMode => " (only inputs can)",
-                _ => " (only inputs and parameters with initial=\"exact\" can)",
-            }
-        ))
+        let hint = match self.core.state {
+            State::ConfigurationMode => " (only the structural parameters N, N_joints can)",
+            State::StepMode => " (only inputs can)",
+            _ => " (only inputs and parameters with initial=\"exact\" can)",
+        };
+        settable(v.name(), f, self.core.state, ok, hint)
     }
 
     /// Writes variables of type `ty` from `value(position)`; the sizes and every variable's

@@ -20,12 +20,12 @@ use super::component::Component3;
 use super::machine::{self as m, Func, State};
 use super::types::*;
 use crate::fmi::entry::{
-    free_instance, free_snapshot, guarded, instantiate, opt_str, out, set_debug_logging, shown,
-    slice, slice_mut, snapshot, store, unsupported, write_serialized,
+    deserialize_fmu_state, free_fmu_state, free_instance, get_fmu_state, guarded, instantiate,
+    opt_str, out, serialize_fmu_state, serialized_fmu_state_size, set_debug_logging, set_fmu_state,
+    shown, slice, slice_mut, step_args, unsupported, NO_OUTPUT_DERIVATIVES,
 };
 use crate::fmi::log::{Category, Logger, Sink};
 use crate::fmi::session::{CallResult, Outcome};
-use crate::fmi::state;
 use crate::variables3::Type3;
 use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -38,7 +38,7 @@ unsafe fn with_instance(
     args: impl FnOnce() -> String,
     body: impl FnOnce(&mut Component3) -> CallResult,
 ) -> fmi3Status {
-    guarded::<Component3>(c, f, args, body)
+    guarded::<State>(c, f, args, body)
 }
 
 /// `n` input Booleans at `p`, read as bytes (any non-zero byte is true; a C `bool` is one byte
@@ -213,7 +213,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
 /// `fmi3FreeInstance`: destroys the instance, in any state; NULL is ignored.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
-    free_instance::<Component3>(instance)
+    free_instance::<State>(instance)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1008,9 +1008,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(
     instance: fmi3Instance,
     FMUState: *mut fmi3FMUState,
 ) -> fmi3Status {
-    with_instance(instance, m::GET_FMU_STATE, String::new, |comp| {
-        store(FMUState, comp.core.snapshot())
-    })
+    get_fmu_state::<State>(instance, m::GET_FMU_STATE, FMUState)
 }
 
 /// `fmi3SetFMUState`: restores a state of this FMU taken at the same `N`, FMI state included.
@@ -1019,11 +1017,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(
     instance: fmi3Instance,
     FMUState: fmi3FMUState,
 ) -> fmi3Status {
-    with_instance(instance, m::SET_FMU_STATE, String::new, |comp| {
-        let snap = snapshot::<State>(FMUState)?;
-        comp.core.restore(snap)?;
-        Ok(Outcome::Ok)
-    })
+    set_fmu_state::<State>(instance, m::SET_FMU_STATE, FMUState)
 }
 
 /// `fmi3FreeFMUState`: frees `*FMUState` and sets it to NULL (NULL is ignored).
@@ -1032,9 +1026,7 @@ pub unsafe extern "C" fn fmi3FreeFMUState(
     instance: fmi3Instance,
     FMUState: *mut fmi3FMUState,
 ) -> fmi3Status {
-    with_instance(instance, m::FREE_FMU_STATE, String::new, |_| {
-        free_snapshot::<State>(FMUState)
-    })
+    free_fmu_state::<State>(instance, m::FREE_FMU_STATE, FMUState)
 }
 
 /// `fmi3SerializedFMUStateSize`: the size (bytes) of the serialized state.
@@ -1044,16 +1036,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     FMUState: fmi3FMUState,
     size: *mut usize,
 ) -> fmi3Status {
-    with_instance(
-        instance,
-        m::SERIALIZED_FMU_STATE_SIZE,
-        String::new,
-        |comp| {
-            let bytes = state::serialize(snapshot::<State>(FMUState)?, &comp.token)?;
-            *out(size, "size")? = bytes.len();
-            Ok(Outcome::Ok)
-        },
-    )
+    serialized_fmu_state_size::<State>(instance, m::SERIALIZED_FMU_STATE_SIZE, FMUState, size)
 }
 
 /// `fmi3SerializeFMUState`: writes the state (the FMI 2.0 record format, with this FMU's
@@ -1066,14 +1049,13 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     serializedState: *mut fmi3Byte,
     size: usize,
 ) -> fmi3Status {
-    with_instance(
+    serialize_fmu_state::<State>(
         instance,
         m::SERIALIZE_FMU_STATE,
-        || format!("size = {size}"),
-        |comp| {
-            let bytes = state::serialize(snapshot::<State>(FMUState)?, &comp.token)?;
-            write_serialized(&bytes, serializedState, size, "fmi3SerializedFMUStateSize")
-        },
+        FMUState,
+        serializedState,
+        size,
+        "fmi3SerializedFMUStateSize",
     )
 }
 
@@ -1087,16 +1069,12 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     size: usize,
     FMUState: *mut fmi3FMUState,
 ) -> fmi3Status {
-    with_instance(
+    deserialize_fmu_state::<State>(
         instance,
         m::DESERIALIZE_FMU_STATE,
-        || format!("size = {size}"),
-        |comp| {
-            let bytes = slice(serializedState, size, "serializedState")?;
-            let snap = state::deserialize::<State>(bytes, &comp.core.defaults, &comp.token)
-                .map_err(|e| format!("cannot deserialize the FMU state: {e}"))?;
-            store(FMUState, snap)
-        },
+        serializedState,
+        size,
+        FMUState,
     )
 }
 
@@ -1493,7 +1471,7 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives(
         instance,
         m::GET_OUTPUT_DERIVATIVES,
         || format!("nValueReferences = {nValueReferences}, nValues = {nValues}"),
-        |_| unsupported("output derivatives are not provided (maxOutputDerivativeOrder = 0)"),
+        |_| unsupported(NO_OUTPUT_DERIVATIVES),
     )
 }
 
@@ -1517,10 +1495,10 @@ pub unsafe extern "C" fn fmi3DoStep(
         instance,
         m::DO_STEP,
         || {
-            format!(
-                "currentCommunicationPoint = {currentCommunicationPoint}, communicationStepSize = \
-                 {communicationStepSize}, noSetFMUStatePriorToCurrentPoint = \
-                 {noSetFMUStatePriorToCurrentPoint}"
+            step_args(
+                currentCommunicationPoint,
+                communicationStepSize,
+                noSetFMUStatePriorToCurrentPoint,
             )
         },
         |comp| {

@@ -43,6 +43,8 @@ impl State {
 }
 
 impl MachineState for State {
+    const INSTANCE_MAGIC: u64 = super::component::COMPONENT3_MAGIC;
+    const FREE: &'static str = "fmi3FreeInstance";
     const ERROR: Self = State::Error;
     const FATAL: Self = State::Fatal;
     const SNAPSHOT_MAGIC: u64 = 0x5353_5452_5543_3353; // "SSTRUC3S"
