@@ -379,7 +379,9 @@ impl World {
                 }
             }
             Op::GetOutputs(right) => {
-                // with a NaN input the outputs that depend on it are not published (an error)
+                // with a NaN input the outputs that depend on it are not published (an error),
+                // unless the last step was discarded: then they read at the last finite inputs
+                // (a warning, issue 16 item 5); the status is not modelled here
                 let nan = m.is_some_and(|m| m.nan_input);
                 if !right || !nan {
                     self.expect(op, before, st, if right { fmi3OK } else { fmi3Error })?;

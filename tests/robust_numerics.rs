@@ -136,11 +136,13 @@ fn blow_up(name: &str, t_r: f64, h_int_factor: f64) {
         OK
     );
     assert!(terminated == 0 || terminated == 1);
-    // every output is finite: those of the last good time (the input reads back as set). With
-    // a non-finite input, an output with direct feedthrough of it (a_tip) has no finite value:
-    // it is refused with fmi2Error naming it, never published as NaN.
+    // every output is finite: those of the last good time (the input reads back as set). An
+    // output with direct feedthrough of a non-finite input (a_tip) reads as the last finite
+    // inputs give it, the first such read with fmi2Warning naming it (issue 16, item 5: a
+    // master reading every output in one call must get them all), never as NaN.
     let table = fmu.table();
     let mut after = vec![f64::NAN; reals.len()];
+    let mut warnings = 0;
     for (k, &vr) in reals.iter().enumerate() {
         let v = table.by_vr(vr).unwrap();
         let (s, x) = fmu.get_real(vr);
@@ -149,28 +151,30 @@ fn blow_up(name: &str, t_r: f64, h_int_factor: f64) {
         if v.family.causality == sstruct::variables::Causality::Input {
             continue;
         }
-        if t_r.is_finite() || s == OK {
-            assert_eq!(s, OK, "{}: {log}", v.name());
-            assert!(x.is_finite(), "{} = {x}", v.name());
-        } else {
-            assert_eq!(s, ERROR);
+        assert!(x.is_finite(), "{} = {x}", v.name());
+        if s == WARNING {
+            warnings += 1;
             assert!(
-                log.contains(&v.name()) && log.contains("not finite"),
+                log.contains(&v.name()) && log.contains("last finite inputs"),
                 "{log}"
             );
+        } else {
+            assert_eq!(s, OK, "{}: {log}", v.name());
         }
     }
+    assert!(
+        warnings <= usize::from(!t_r.is_finite()),
+        "{warnings} warnings"
+    );
     // with a load that diverged in the first refused step, the state is that of time t
     if steps == 0 {
         let y = table.by_name("y_tip").unwrap().vr;
         let i = reals.iter().position(|&r| r == y).unwrap();
         assert!(before[i].is_finite() && after[i].is_finite());
     }
-    // StepFailed (or Error, after a refused read): no further step, but the master can still
-    // terminate or reset
+    // StepFailed: no further step, but the master can still terminate or reset
     // SAFETY: live instance.
-    let s = unsafe { fmi2Terminate(fmu.c) };
-    assert!(s == OK || (!t_r.is_finite() && s == ERROR));
+    assert_eq!(unsafe { fmi2Terminate(fmu.c) }, OK);
     // SAFETY: live instance.
     assert_eq!(unsafe { fmi2Reset(fmu.c) }, OK);
 }
