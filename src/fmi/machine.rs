@@ -1,8 +1,8 @@
 //! The shape of an FMI state machine, whatever the version: states numbered from 0 (each one a
 //! bit of a mask), and for every function the mask of the states in which it may be called (like
 //! Reference-FMUs' `MASK_fmi2*`, `src/fmi2Functions.c`; FMI-NOTES §6). Each version's face
-//! names its states ([`crate::fmi2::machine::FmiState`], [`crate::fmi3::machine::State`]) and
-//! tabulates its functions with [`funcs!`] (its `Func` is a [`Function`] of its states).
+//! names its states with [`states!`] ([`crate::fmi2::machine::FmiState`],
+//! [`crate::fmi3::machine::State`]) and tabulates its functions with [`funcs!`] (its `Func` is a [`Function`] of its states).
 
 use std::marker::PhantomData;
 
@@ -93,6 +93,44 @@ impl<S: MachineState> Function<S> {
         }
     }
 }
+
+/// A machine's states: the enum (codes from 0, in order), and `ALL`, `from_code`, the const
+/// `bit` of a mask and `spec_name`, its name as in the FMI specification (the variant's).
+macro_rules! states {
+    (
+        $(#[$meta:meta])*
+        pub enum $name:ident { $($(#[$vmeta:meta])* $v:ident = $code:literal,)* }
+    ) => {
+        $(#[$meta])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum $name {
+            $($(#[$vmeta])* $v = $code,)*
+        }
+
+        impl $name {
+            /// Every state, in code order.
+            pub const ALL: [$name; [$($code),*].len()] = [$($name::$v),*];
+
+            /// The state with code `c`.
+            pub fn from_code(c: u8) -> Option<$name> {
+                $name::ALL.get(usize::from(c)).copied()
+            }
+
+            /// The state's bit in a function's mask.
+            pub const fn bit(self) -> u8 {
+                1 << self as u8
+            }
+
+            /// Its name, as in the FMI specification.
+            pub const fn spec_name(self) -> &'static str {
+                match self {
+                    $($name::$v => stringify!($v),)*
+                }
+            }
+        }
+    };
+}
+pub(crate) use states;
 
 /// The table of a machine's functions: a `Func` constant each (of the `Func` type in scope
 /// where it is invoked, FMI 2.0's or FMI 3.0's), and `ALL_FUNCS`.

@@ -3,42 +3,25 @@
 //! like Reference-FMUs' `MASK_fmi2*`, `src/fmi2Functions.c`; FMI-NOTES §6). Steps are
 //! synchronous, so StepInProgress and StepCanceled never occur and are not represented.
 
-use crate::fmi::machine::{funcs, Function, MachineState};
+use crate::fmi::machine::{funcs, states, Function, MachineState};
 
-/// State of an FMI 2.0 instance.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FmiState {
-    /// After `fmi2Instantiate` or `fmi2Reset`: parameters and start values may be set.
-    Instantiated = 0,
-    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
-    InitializationMode = 1,
-    /// Ready for `fmi2DoStep` (the spec's "slaveInitialized").
-    StepComplete = 2,
-    /// After a step returned `fmi2Discard`: outputs are those of the last successful time.
-    StepFailed = 3,
-    /// After `fmi2Terminate`.
-    Terminated = 4,
-    /// After any call returned `fmi2Error`: sticky (get, status, reset, FMU state, free only).
-    Error = 5,
-    /// After `fmi2Fatal`: only `fmi2FreeInstance`.
-    Fatal = 6,
-}
-
-impl FmiState {
-    /// Every state, in code order.
-    pub const ALL: [FmiState; 7] = [
-        FmiState::Instantiated,
-        FmiState::InitializationMode,
-        FmiState::StepComplete,
-        FmiState::StepFailed,
-        FmiState::Terminated,
-        FmiState::Error,
-        FmiState::Fatal,
-    ];
-
-    /// The state with serialized code `c`.
-    pub fn from_code(c: u8) -> Option<FmiState> {
-        FmiState::ALL.get(usize::from(c)).copied()
+states! {
+    /// State of an FMI 2.0 instance.
+    pub enum FmiState {
+        /// After `fmi2Instantiate` or `fmi2Reset`: parameters and start values may be set.
+        Instantiated = 0,
+        /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
+        InitializationMode = 1,
+        /// Ready for `fmi2DoStep` (the spec's "slaveInitialized").
+        StepComplete = 2,
+        /// After a step returned `fmi2Discard`: outputs are those of the last successful time.
+        StepFailed = 3,
+        /// After `fmi2Terminate`.
+        Terminated = 4,
+        /// After any call returned `fmi2Error`: sticky (get, status, reset, FMU state, free only).
+        Error = 5,
+        /// After `fmi2Fatal`: only `fmi2FreeInstance`.
+        Fatal = 6,
     }
 }
 
@@ -64,15 +47,7 @@ impl MachineState for FmiState {
         }
     }
     fn name(self) -> &'static str {
-        match self {
-            FmiState::Instantiated => "Instantiated",
-            FmiState::InitializationMode => "InitializationMode",
-            FmiState::StepComplete => "StepComplete",
-            FmiState::StepFailed => "StepFailed",
-            FmiState::Terminated => "Terminated",
-            FmiState::Error => "Error",
-            FmiState::Fatal => "Fatal",
-        }
+        self.spec_name()
     }
 }
 
@@ -80,13 +55,13 @@ impl MachineState for FmiState {
 /// `fmi2FMUstate` is used.
 pub const SNAPSHOT_MAGIC: u64 = 0x5353_5452_5543_5453; // "SSTRUCTS"
 
-const I: u8 = 1 << FmiState::Instantiated as u8;
-const IM: u8 = 1 << FmiState::InitializationMode as u8;
-const SC: u8 = 1 << FmiState::StepComplete as u8;
-const SF: u8 = 1 << FmiState::StepFailed as u8;
-const T: u8 = 1 << FmiState::Terminated as u8;
-const E: u8 = 1 << FmiState::Error as u8;
-const F: u8 = 1 << FmiState::Fatal as u8;
+const I: u8 = FmiState::Instantiated.bit();
+const IM: u8 = FmiState::InitializationMode.bit();
+const SC: u8 = FmiState::StepComplete.bit();
+const SF: u8 = FmiState::StepFailed.bit();
+const T: u8 = FmiState::Terminated.bit();
+const E: u8 = FmiState::Error.bit();
+const F: u8 = FmiState::Fatal.bit();
 
 /// An exported FMI 2.0 function and the states in which it may be called.
 pub type Func = Function<FmiState>;

@@ -6,40 +6,28 @@
 //! 3.0 has no StepFailed state). Error and Fatal are explicit, as in [`crate::fmi2::machine`]; the
 //! shape is the core's, [`crate::fmi::machine`].
 
-use crate::fmi::machine::{funcs, Function, MachineState};
+use crate::fmi::machine::{funcs, states, Function, MachineState};
 
-/// State of an FMI 3.0 instance.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum State {
-    /// After `fmi3InstantiateCoSimulation`, `fmi3Reset` or `fmi3ExitConfigurationMode`:
-    /// parameters and start values may be set.
-    Instantiated = 0,
-    /// Between `fmi3EnterConfigurationMode` and `fmi3ExitConfigurationMode`: only the structural
-    /// parameters (`N`) may be set.
-    ConfigurationMode = 1,
-    /// Between `fmi3EnterInitializationMode` and `fmi3ExitInitializationMode`.
-    InitializationMode = 2,
-    /// Ready for `fmi3DoStep`.
-    StepMode = 3,
-    /// After `fmi3Terminate`.
-    Terminated = 4,
-    /// After a call returned `fmi3Error`: getters, FMU state, reset, free only.
-    Error = 5,
-    /// After `fmi3Fatal`: only `fmi3FreeInstance`.
-    Fatal = 6,
-}
-
-impl State {
-    /// Every state, in code order.
-    pub const ALL: [State; 7] = [
-        State::Instantiated,
-        State::ConfigurationMode,
-        State::InitializationMode,
-        State::StepMode,
-        State::Terminated,
-        State::Error,
-        State::Fatal,
-    ];
+states! {
+    /// State of an FMI 3.0 instance.
+    pub enum State {
+        /// After `fmi3InstantiateCoSimulation`, `fmi3Reset` or `fmi3ExitConfigurationMode`:
+        /// parameters and start values may be set.
+        Instantiated = 0,
+        /// Between `fmi3EnterConfigurationMode` and `fmi3ExitConfigurationMode`: only the
+        /// structural parameters (`N`) may be set.
+        ConfigurationMode = 1,
+        /// Between `fmi3EnterInitializationMode` and `fmi3ExitInitializationMode`.
+        InitializationMode = 2,
+        /// Ready for `fmi3DoStep`.
+        StepMode = 3,
+        /// After `fmi3Terminate`.
+        Terminated = 4,
+        /// After a call returned `fmi3Error`: getters, FMU state, reset, free only.
+        Error = 5,
+        /// After `fmi3Fatal`: only `fmi3FreeInstance`.
+        Fatal = 6,
+    }
 }
 
 impl MachineState for State {
@@ -58,10 +46,7 @@ impl MachineState for State {
     }
     fn restorable(c: u8) -> Option<Self> {
         // a state is never taken in Configuration Mode (see GET_FMU_STATE), nor after Fatal
-        State::ALL
-            .get(usize::from(c))
-            .copied()
-            .filter(|s| !matches!(s, State::ConfigurationMode | State::Fatal))
+        State::from_code(c).filter(|s| !matches!(s, State::ConfigurationMode | State::Fatal))
     }
     fn initialized(self) -> Option<bool> {
         match self {
@@ -73,25 +58,17 @@ impl MachineState for State {
         }
     }
     fn name(self) -> &'static str {
-        match self {
-            State::Instantiated => "Instantiated",
-            State::ConfigurationMode => "ConfigurationMode",
-            State::InitializationMode => "InitializationMode",
-            State::StepMode => "StepMode",
-            State::Terminated => "Terminated",
-            State::Error => "Error",
-            State::Fatal => "Fatal",
-        }
+        self.spec_name()
     }
 }
 
-const I: u8 = 1 << State::Instantiated as u8;
-const C: u8 = 1 << State::ConfigurationMode as u8;
-const IM: u8 = 1 << State::InitializationMode as u8;
-const S: u8 = 1 << State::StepMode as u8;
-const T: u8 = 1 << State::Terminated as u8;
-const E: u8 = 1 << State::Error as u8;
-const F: u8 = 1 << State::Fatal as u8;
+const I: u8 = State::Instantiated.bit();
+const C: u8 = State::ConfigurationMode.bit();
+const IM: u8 = State::InitializationMode.bit();
+const S: u8 = State::StepMode.bit();
+const T: u8 = State::Terminated.bit();
+const E: u8 = State::Error.bit();
+const F: u8 = State::Fatal.bit();
 /// Every state but Fatal: where a function that is not offered may be called, to be answered
 /// with a logged "not supported".
 const LIVE: u8 = I | C | IM | S | T | E;
