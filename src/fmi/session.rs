@@ -376,8 +376,10 @@ impl<S: MachineState> Session<S> {
         f.check(self.state)
     }
 
-    /// Enters the Error state (unless Fatal), or the Fatal state.
+    /// Enters the Error state (unless Fatal), or the Fatal state. A warning a failed getter's
+    /// reads owed is dropped with the call.
     pub fn fail(&mut self, fatal: bool) {
+        self.warning = None;
         if fatal {
             self.state = S::FATAL;
         } else if self.state != S::FATAL {
