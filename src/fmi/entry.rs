@@ -1,7 +1,7 @@
 //! The shape of every exported function, for both FMI versions: the instance's tag checked,
 //! the body inside `catch_unwind` (a panic becomes Fatal with a logged message), the call
 //! checked against the state machine, pointer arguments checked for NULL, then a safe method
-//! runs and its `Result` becomes a status with the reason logged ([`guarded`]); and the helpers
+//! runs and its `Result` becomes a status with the reason logged (`guarded`); and the helpers
 //! every body uses (slices, out-pointers, strings, FMU-state pointers).
 
 use super::log::{Category, Logger, Sink};

@@ -1,8 +1,9 @@
 //! The shape of an FMI state machine, whatever the version: states numbered from 0 (each one a
 //! bit of a mask), and for every function the mask of the states in which it may be called (like
 //! Reference-FMUs' `MASK_fmi2*`, `src/fmi2Functions.c`; FMI-NOTES §6). Each version's face
-//! names its states with [`states!`] ([`crate::fmi2::machine::FmiState`],
-//! [`crate::fmi3::machine::State`]) and tabulates its functions with [`funcs!`] (its `Func` is a [`Function`] of its states).
+//! names its states with `states!` ([`crate::fmi2::machine::FmiState`],
+//! [`crate::fmi3::machine::State`]) and tabulates its functions with `funcs!`
+//! (its `Func` is a [`Function`] of its states).
 
 use std::marker::PhantomData;
 

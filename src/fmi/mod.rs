@@ -2,7 +2,7 @@
 //! version's face ([`crate::fmi2`], [`crate::fmi3`]) keeps only its C types, its exported
 //! functions, its state table and what its standard changes.
 //!
-//! - [`machine`]: the shape of a state machine (states as mask bits, a [`machine::Func`] per
+//! - [`machine`]: the shape of a state machine (states as mask bits, a [`machine::Function`] per
 //!   exported function).
 //! - [`session`]: the instance state both versions keep (beam, state, logger, experiment, last
 //!   successful time) and its safe methods: experiment, initialisation, the communication step,

@@ -13,7 +13,8 @@ use crate::fmi::session::{settable, CallResult, Outcome, Session};
 use crate::model::params::{Params, DEFAULT_LINKS};
 use crate::variables::{Causality, Initial, VarType, Variability, Variable};
 
-/// Tag stored first in every [`Component`] ([`MachineState::INSTANCE_MAGIC`]).
+/// Tag stored first in every [`Component`]
+/// ([`crate::fmi::machine::MachineState::INSTANCE_MAGIC`]).
 pub const COMPONENT_MAGIC: u64 = 0x5353_5452_5543_5446; // "SSTRUCTF"
 
 /// An FMI 2.0 instance (see the module doc): the core's instance for the FMI 2.0 machine, its

@@ -28,7 +28,7 @@ use crate::variables::VarType;
 use std::os::raw::c_char;
 
 /// The shape of every FMI 2.0 entry point that takes an instance (see the module doc and
-/// [`guarded`]). `args` builds the `logCalls` text only when call logging is on.
+/// the core's `guarded`). `args` builds the `logCalls` text only when call logging is on.
 pub unsafe fn with_component(
     c: fmi2Component,
     f: Func,

@@ -18,7 +18,8 @@ use crate::model::params::{Params, DEFAULT_LINKS};
 use crate::variables::{Causality, Initial, Shape, Variability, Variable};
 use crate::variables3::{self as v3, Kind3, Type3, Variable3, MAX_FMI3_LINKS};
 
-/// Tag stored first in every [`Component3`] ([`MachineState::INSTANCE_MAGIC`]).
+/// Tag stored first in every [`Component3`]
+/// ([`crate::fmi::machine::MachineState::INSTANCE_MAGIC`]).
 pub const COMPONENT3_MAGIC: u64 = 0x5353_5452_5543_3346; // "SSTRUC3F"
 
 /// An FMI 3.0 instance (see the module doc): the core's instance for the FMI 3.0 machine

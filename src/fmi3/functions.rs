@@ -5,7 +5,7 @@
 //! numeric types) are exported too and answer with a logged error.
 //!
 //! Every function that takes an instance has the shape of FMI 2.0's
-//! ([`crate::fmi::entry::guarded`]): a NULL or foreign instance is refused, the body runs
+//! (the core's `guarded`, [`crate::fmi::entry`]): a NULL or foreign instance is refused, the body runs
 //! inside `catch_unwind` (a panic becomes `fmi3Fatal`), the call is checked against the state
 //! machine ([`super::machine`]), pointer arguments are checked for NULL, a safe method of
 //! [`Component3`] runs and its `Result` becomes the status with the reason logged.

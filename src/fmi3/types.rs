@@ -1,7 +1,7 @@
 //! The C types of the official FMI 3.0 headers (`fmi3PlatformTypes.h`, `fmi3FunctionTypes.h`),
 //! spelled as there so that signatures can be compared line by line.
 //!
-//! As in FMI 2.0 ([`crate::fmi::types`]), the enumerations (`fmi3Status`,
+//! As in FMI 2.0 ([`crate::fmi2::types`]), the enumerations (`fmi3Status`,
 //! `fmi3DependencyKind`, `fmi3IntervalQualifier`) are plain `c_int`s with named constants: a C
 //! caller may pass any `int`. `fmi3Boolean` is C `bool`; arrays of it that the importer passes
 //! in are read as bytes (any non-zero byte is true), so a malformed byte is never a Rust `bool`.
