@@ -5,7 +5,7 @@
 //! numeric types) are exported too and answer with a logged error.
 //!
 //! Every function that takes an instance has the shape of FMI 2.0's
-//! ([`crate::fmi::functions::guarded`]): a NULL or foreign instance is refused, the body runs
+//! (the core's `guarded`, [`crate::fmi::entry`]): a NULL or foreign instance is refused, the body runs
 //! inside `catch_unwind` (a panic becomes `fmi3Fatal`), the call is checked against the state
 //! machine ([`super::machine`]), pointer arguments are checked for NULL, a safe method of
 //! [`Component3`] runs and its `Result` becomes the status with the reason logged.
@@ -16,46 +16,20 @@
 #![allow(clippy::too_many_arguments)]
 // every function is written out (no macro), so that cbindgen sees it for the signature check
 
-use super::component::{Component3, COMPONENT3_MAGIC};
+use super::component::Component3;
 use super::machine::{self as m, Func, State};
 use super::types::*;
-use crate::fmi::component::{CallResult, Outcome};
-use crate::fmi::functions::{
-    free_snapshot, guarded, opt_str, out, panic_text, shown, slice, slice_mut, snapshot, store,
-    unsupported, write_serialized, Guarded,
+use crate::fmi::entry::{
+    deserialize_fmu_state, free_fmu_state, free_instance, get_fmu_state, guarded, instantiate,
+    opt_str, out, serialize_fmu_state, serialized_fmu_state_size, set_debug_logging, set_fmu_state,
+    shown, slice, slice_mut, step_args, unsupported, NO_OUTPUT_DERIVATIVES,
 };
-use crate::fmi::log::{Category, Logger, Sink, LOG_CATEGORIES};
-use crate::fmi::state;
+use crate::fmi::log::{Category, Logger, Sink};
+use crate::fmi::session::{CallResult, Outcome};
 use crate::variables3::Type3;
 use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
-
-impl Guarded for Component3 {
-    type Func = Func;
-    const MAGIC: u64 = COMPONENT3_MAGIC;
-    const FREE: &'static str = "fmi3FreeInstance";
-    fn name_of(f: Func) -> &'static str {
-        f.name
-    }
-    fn logger(&self) -> &Logger {
-        &self.log
-    }
-    fn check_state(&self, f: Func) -> Result<(), String> {
-        if f.allows(self.state) {
-            Ok(())
-        } else {
-            Err(format!("illegal call in state {}", self.state.name()))
-        }
-    }
-    fn fail(&mut self, fatal: bool) {
-        if fatal {
-            self.state = State::Fatal;
-        } else if self.state != State::Fatal {
-            self.state = State::Error;
-        }
-    }
-}
 
 /// The shape of every FMI 3.0 entry point that takes an instance (see the module doc).
 unsafe fn with_instance(
@@ -64,15 +38,7 @@ unsafe fn with_instance(
     args: impl FnOnce() -> String,
     body: impl FnOnce(&mut Component3) -> CallResult,
 ) -> fmi3Status {
-    guarded::<Component3>(c, f, args, body)
-}
-
-/// `f`'s states under the C name `name` (one mask for a family of functions).
-const fn named(f: Func, name: &'static str) -> Func {
-    Func {
-        name,
-        allowed: f.allowed,
-    }
+    guarded::<State>(c, f, args, body)
 }
 
 /// `n` input Booleans at `p`, read as bytes (any non-zero byte is true; a C `bool` is one byte
@@ -110,23 +76,7 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
         instance,
         m::SET_DEBUG_LOGGING,
         || format!("loggingOn = {loggingOn}, nCategories = {nCategories}"),
-        |comp| {
-            let names = slice(categories, nCategories, "categories")?
-                .iter()
-                .map(|&p| opt_str(p).ok_or("a category is NULL"))
-                .collect::<Result<Vec<String>, _>>()?;
-            let unknown = comp.log.set_debug_logging(loggingOn, &names);
-            if unknown.is_empty() {
-                Ok(Outcome::Ok)
-            } else {
-                let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
-                Ok(Outcome::Warning(format!(
-                    "unknown log categories ignored: {}; this FMU has {}",
-                    unknown.join(", "),
-                    known.join(", ")
-                )))
-            }
-        },
+        |comp| set_debug_logging(&mut comp.core.log, loggingOn, categories, nCategories),
     )
 }
 
@@ -230,63 +180,40 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         environment: instanceEnvironment,
         log_message: logMessage,
     };
-    let r = catch_unwind(|| {
-        let name = opt_str(instanceName);
-        let token = opt_str(instantiationToken);
-        let path = opt_str(resourcePath);
-        let log = Logger::with_sink(Some(sink), name.as_deref().unwrap_or("sstruct"), loggingOn);
-        log.call(|| {
-            format!(
-                "fmi3InstantiateCoSimulation(instanceName = {}, instantiationToken = {}, \
-                 resourcePath = {}, visible = {visible}, loggingOn = {loggingOn}, eventModeUsed \
-                 = {eventModeUsed}, earlyReturnAllowed = {earlyReturnAllowed}, \
-                 nRequiredIntermediateVariables = {nRequiredIntermediateVariables})",
-                shown(&name),
-                shown(&token),
-                shown(&path)
+    instantiate(
+        "fmi3InstantiateCoSimulation",
+        Some(sink),
+        instanceName,
+        loggingOn,
+        |name, log| {
+            let token = opt_str(instantiationToken);
+            let path = opt_str(resourcePath);
+            log.call(|| {
+                format!(
+                    "fmi3InstantiateCoSimulation(instanceName = {}, instantiationToken = {}, \
+                     resourcePath = {}, visible = {visible}, loggingOn = {loggingOn}, \
+                     eventModeUsed = {eventModeUsed}, earlyReturnAllowed = \
+                     {earlyReturnAllowed}, nRequiredIntermediateVariables = \
+                     {nRequiredIntermediateVariables})",
+                    shown(&name.map(str::to_string)),
+                    shown(&token),
+                    shown(&path)
+                )
+            });
+            Component3::instantiate(
+                name,
+                token.as_deref(),
+                nRequiredIntermediateVariables,
+                log.clone(),
             )
-        });
-        match Component3::instantiate(
-            name.as_deref(),
-            token.as_deref(),
-            nRequiredIntermediateVariables,
-            log.clone(),
-        ) {
-            Ok(comp) => Box::into_raw(Box::new(comp)) as fmi3Instance,
-            Err(msg) => {
-                log.log(
-                    fmi3Error,
-                    Category::Error,
-                    &format!("fmi3InstantiateCoSimulation: {msg}; no instance was created"),
-                );
-                ptr::null_mut()
-            }
-        }
-    });
-    r.unwrap_or_else(|payload| {
-        let msg = format!(
-            "fmi3InstantiateCoSimulation: internal error, no instance was created: {}",
-            panic_text(payload.as_ref())
-        );
-        let _ = catch_unwind(|| {
-            Logger::with_sink(Some(sink), "sstruct", false).status(fmi3Fatal, &msg)
-        });
-        ptr::null_mut()
-    })
+        },
+    )
 }
 
 /// `fmi3FreeInstance`: destroys the instance, in any state; NULL is ignored.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
-    let Some(comp) = crate::fmi::functions::tagged::<Component3>(instance) else {
-        return;
-    };
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        comp.log.call(|| "fmi3FreeInstance()".to_string());
-        comp.magic = 0;
-        // SAFETY: `instance` is the box made by `fmi3InstantiateCoSimulation`; not used after.
-        drop(Box::from_raw(instance as *mut Component3));
-    }));
+    free_instance::<State>(instance)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -367,7 +294,7 @@ unsafe fn get_values<T>(
 ) -> fmi3Status {
     with_instance(
         instance,
-        named(m::GET, name),
+        Func::named(m::GET, name),
         || format!("nValueReferences = {nValueReferences}, nValues = {nValues}"),
         |comp| {
             let vrs = slice(valueReferences, nValueReferences, "valueReferences")?;
@@ -390,7 +317,7 @@ unsafe fn set_values<T>(
 ) -> fmi3Status {
     with_instance(
         instance,
-        named(m::SET, name),
+        Func::named(m::SET, name),
         || format!("nValueReferences = {nValueReferences}, nValues = {nValues}"),
         |comp| {
             let vrs = slice(valueReferences, nValueReferences, "valueReferences")?;
@@ -924,7 +851,7 @@ pub unsafe extern "C" fn fmi3GetBinary(
 ) -> fmi3Status {
     with_instance(
         instance,
-        named(m::GET, "fmi3GetBinary"),
+        Func::named(m::GET, "fmi3GetBinary"),
         || format!("nValueReferences = {nValueReferences}, nValues = {nValues}"),
         |_| {
             let vrs = slice(valueReferences, nValueReferences, "valueReferences")?;
@@ -947,7 +874,7 @@ pub unsafe extern "C" fn fmi3SetBinary(
 ) -> fmi3Status {
     with_instance(
         instance,
-        named(m::SET, "fmi3SetBinary"),
+        Func::named(m::SET, "fmi3SetBinary"),
         || format!("nValueReferences = {nValueReferences}, nValues = {nValues}"),
         |_| {
             let vrs = slice(valueReferences, nValueReferences, "valueReferences")?;
@@ -968,7 +895,7 @@ pub unsafe extern "C" fn fmi3GetClock(
 ) -> fmi3Status {
     with_instance(
         instance,
-        named(m::CLOCKS, "fmi3GetClock"),
+        Func::named(m::CLOCKS, "fmi3GetClock"),
         || format!("nValueReferences = {nValueReferences}"),
         |_| {
             let vrs = slice(valueReferences, nValueReferences, "valueReferences")?;
@@ -988,7 +915,7 @@ pub unsafe extern "C" fn fmi3SetClock(
 ) -> fmi3Status {
     with_instance(
         instance,
-        named(m::CLOCKS, "fmi3SetClock"),
+        Func::named(m::CLOCKS, "fmi3SetClock"),
         || format!("nValueReferences = {nValueReferences}"),
         |_| {
             let vrs = slice(valueReferences, nValueReferences, "valueReferences")?;
@@ -1081,9 +1008,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(
     instance: fmi3Instance,
     FMUState: *mut fmi3FMUState,
 ) -> fmi3Status {
-    with_instance(instance, m::GET_FMU_STATE, String::new, |comp| {
-        store(FMUState, comp.snapshot())
-    })
+    get_fmu_state::<State>(instance, m::GET_FMU_STATE, FMUState)
 }
 
 /// `fmi3SetFMUState`: restores a state of this FMU taken at the same `N`, FMI state included.
@@ -1092,11 +1017,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(
     instance: fmi3Instance,
     FMUState: fmi3FMUState,
 ) -> fmi3Status {
-    with_instance(instance, m::SET_FMU_STATE, String::new, |comp| {
-        let snap = snapshot::<State>(FMUState)?;
-        comp.restore(snap)?;
-        Ok(Outcome::Ok)
-    })
+    set_fmu_state::<State>(instance, m::SET_FMU_STATE, FMUState)
 }
 
 /// `fmi3FreeFMUState`: frees `*FMUState` and sets it to NULL (NULL is ignored).
@@ -1105,9 +1026,7 @@ pub unsafe extern "C" fn fmi3FreeFMUState(
     instance: fmi3Instance,
     FMUState: *mut fmi3FMUState,
 ) -> fmi3Status {
-    with_instance(instance, m::FREE_FMU_STATE, String::new, |_| {
-        free_snapshot::<State>(FMUState)
-    })
+    free_fmu_state::<State>(instance, m::FREE_FMU_STATE, FMUState)
 }
 
 /// `fmi3SerializedFMUStateSize`: the size (bytes) of the serialized state.
@@ -1117,16 +1036,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     FMUState: fmi3FMUState,
     size: *mut usize,
 ) -> fmi3Status {
-    with_instance(
-        instance,
-        m::SERIALIZED_FMU_STATE_SIZE,
-        String::new,
-        |comp| {
-            let bytes = state::serialize(snapshot::<State>(FMUState)?, &comp.token)?;
-            *out(size, "size")? = bytes.len();
-            Ok(Outcome::Ok)
-        },
-    )
+    serialized_fmu_state_size::<State>(instance, m::SERIALIZED_FMU_STATE_SIZE, FMUState, size)
 }
 
 /// `fmi3SerializeFMUState`: writes the state (the FMI 2.0 record format, with this FMU's
@@ -1139,14 +1049,13 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     serializedState: *mut fmi3Byte,
     size: usize,
 ) -> fmi3Status {
-    with_instance(
+    serialize_fmu_state::<State>(
         instance,
         m::SERIALIZE_FMU_STATE,
-        || format!("size = {size}"),
-        |comp| {
-            let bytes = state::serialize(snapshot::<State>(FMUState)?, &comp.token)?;
-            write_serialized(&bytes, serializedState, size, "fmi3SerializedFMUStateSize")
-        },
+        FMUState,
+        serializedState,
+        size,
+        "fmi3SerializedFMUStateSize",
     )
 }
 
@@ -1160,16 +1069,12 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     size: usize,
     FMUState: *mut fmi3FMUState,
 ) -> fmi3Status {
-    with_instance(
+    deserialize_fmu_state::<State>(
         instance,
         m::DESERIALIZE_FMU_STATE,
-        || format!("size = {size}"),
-        |comp| {
-            let bytes = slice(serializedState, size, "serializedState")?;
-            let snap = state::deserialize::<State>(bytes, &comp.defaults, &comp.token)
-                .map_err(|e| format!("cannot deserialize the FMU state: {e}"))?;
-            store(FMUState, snap)
-        },
+        serializedState,
+        size,
+        FMUState,
     )
 }
 
@@ -1263,7 +1168,7 @@ unsafe fn no_clocks(
 ) -> fmi3Status {
     with_instance(
         instance,
-        named(m::CLOCKS, name),
+        Func::named(m::CLOCKS, name),
         || format!("nValueReferences = {nValueReferences}"),
         |_| unsupported(NO_CLOCKS),
     )
@@ -1376,7 +1281,7 @@ pub unsafe extern "C" fn fmi3SetShiftFraction(
 pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> fmi3Status {
     with_instance(
         instance,
-        named(m::DISCRETE_STATES, "fmi3EvaluateDiscreteStates"),
+        Func::named(m::DISCRETE_STATES, "fmi3EvaluateDiscreteStates"),
         String::new,
         |_| unsupported("providesEvaluateDiscreteStates = false"),
     )
@@ -1401,7 +1306,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     let _ = (nextEventTimeDefined, nextEventTime);
     with_instance(
         instance,
-        named(m::DISCRETE_STATES, "fmi3UpdateDiscreteStates"),
+        Func::named(m::DISCRETE_STATES, "fmi3UpdateDiscreteStates"),
         String::new,
         |_| unsupported("this FMU has no Event Mode (hasEventMode = false)"),
     )
@@ -1418,7 +1323,7 @@ unsafe fn model_exchange_only(
     name: &'static str,
     args: impl FnOnce() -> String,
 ) -> fmi3Status {
-    with_instance(instance, named(m::MODEL_EXCHANGE, name), args, |_| {
+    with_instance(instance, Func::named(m::MODEL_EXCHANGE, name), args, |_| {
         unsupported(NO_ME)
     })
 }
@@ -1566,7 +1471,7 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives(
         instance,
         m::GET_OUTPUT_DERIVATIVES,
         || format!("nValueReferences = {nValueReferences}, nValues = {nValues}"),
-        |_| unsupported("output derivatives are not provided (maxOutputDerivativeOrder = 0)"),
+        |_| unsupported(NO_OUTPUT_DERIVATIVES),
     )
 }
 
@@ -1590,10 +1495,10 @@ pub unsafe extern "C" fn fmi3DoStep(
         instance,
         m::DO_STEP,
         || {
-            format!(
-                "currentCommunicationPoint = {currentCommunicationPoint}, communicationStepSize = \
-                 {communicationStepSize}, noSetFMUStatePriorToCurrentPoint = \
-                 {noSetFMUStatePriorToCurrentPoint}"
+            step_args(
+                currentCommunicationPoint,
+                communicationStepSize,
+                noSetFMUStatePriorToCurrentPoint,
             )
         },
         |comp| {
@@ -1601,7 +1506,7 @@ pub unsafe extern "C" fn fmi3DoStep(
             put(eventHandlingNeeded, false);
             put(terminateSimulation, false);
             put(earlyReturn, false);
-            put(lastSuccessfulTime, comp.inst.time());
+            put(lastSuccessfulTime, comp.core.inst.time());
             out(eventHandlingNeeded, "eventHandlingNeeded")?;
             out(terminateSimulation, "terminateSimulation")?;
             out(earlyReturn, "earlyReturn")?;

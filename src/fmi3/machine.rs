@@ -3,75 +3,50 @@
 //! which it may be called. No event mode, intermediate update or tunable structural parameter is
 //! offered, so Event Mode, Intermediate Update Mode and Reconfiguration Mode never occur; a
 //! step that returns `fmi3Discard` leaves the instance in Step Mode at the last good time (FMI
-//! 3.0 has no StepFailed state). Error and Fatal are explicit, as in [`crate::fmi::machine`].
+//! 3.0 has no StepFailed state). Error and Fatal are explicit, as in [`crate::fmi2::machine`]; the
+//! shape is the core's, [`crate::fmi::machine`].
 
-use crate::fmi::machine::funcs;
-use crate::fmi::state::MachineState;
+use crate::fmi::machine::{funcs, states, Function, MachineState};
 
-/// State of an FMI 3.0 instance.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum State {
-    /// After `fmi3InstantiateCoSimulation`, `fmi3Reset` or `fmi3ExitConfigurationMode`:
-    /// parameters and start values may be set.
-    Instantiated = 0,
-    /// Between `fmi3EnterConfigurationMode` and `fmi3ExitConfigurationMode`: only the structural
-    /// parameters (`N`) may be set.
-    ConfigurationMode = 1,
-    /// Between `fmi3EnterInitializationMode` and `fmi3ExitInitializationMode`.
-    InitializationMode = 2,
-    /// Ready for `fmi3DoStep`.
-    StepMode = 3,
-    /// After `fmi3Terminate`.
-    Terminated = 4,
-    /// After a call returned `fmi3Error`: getters, FMU state, reset, free only.
-    Error = 5,
-    /// After `fmi3Fatal`: only `fmi3FreeInstance`.
-    Fatal = 6,
-}
-
-impl State {
-    /// Every state, in code order.
-    pub const ALL: [State; 7] = [
-        State::Instantiated,
-        State::ConfigurationMode,
-        State::InitializationMode,
-        State::StepMode,
-        State::Terminated,
-        State::Error,
-        State::Fatal,
-    ];
-
-    /// The state's bit in a [`Func`] mask.
-    pub const fn bit(self) -> u8 {
-        1 << self as u8
-    }
-
-    /// Its name, as in the FMI 3.0 specification.
-    pub fn name(self) -> &'static str {
-        match self {
-            State::Instantiated => "Instantiated",
-            State::ConfigurationMode => "ConfigurationMode",
-            State::InitializationMode => "InitializationMode",
-            State::StepMode => "StepMode",
-            State::Terminated => "Terminated",
-            State::Error => "Error",
-            State::Fatal => "Fatal",
-        }
+states! {
+    /// State of an FMI 3.0 instance.
+    pub enum State {
+        /// After `fmi3InstantiateCoSimulation`, `fmi3Reset` or `fmi3ExitConfigurationMode`:
+        /// parameters and start values may be set.
+        Instantiated = 0,
+        /// Between `fmi3EnterConfigurationMode` and `fmi3ExitConfigurationMode`: only the
+        /// structural parameters (`N`) may be set.
+        ConfigurationMode = 1,
+        /// Between `fmi3EnterInitializationMode` and `fmi3ExitInitializationMode`.
+        InitializationMode = 2,
+        /// Ready for `fmi3DoStep`.
+        StepMode = 3,
+        /// After `fmi3Terminate`.
+        Terminated = 4,
+        /// After a call returned `fmi3Error`: getters, FMU state, reset, free only.
+        Error = 5,
+        /// After `fmi3Fatal`: only `fmi3FreeInstance`.
+        Fatal = 6,
     }
 }
 
 impl MachineState for State {
+    const INSTANCE_MAGIC: u64 = super::component::COMPONENT3_MAGIC;
+    const FREE: &'static str = "fmi3FreeInstance";
+    const ERROR: Self = State::Error;
+    const FATAL: Self = State::Fatal;
     const SNAPSHOT_MAGIC: u64 = 0x5353_5452_5543_3353; // "SSTRUC3S"
     const N_CONTEXT: &'static str = "this instance is configured with";
+    const RESTORE_N: (&'static str, &'static str) = (
+        "this instance is configured with",
+        " (set N in Configuration Mode first)",
+    );
     fn code(self) -> u8 {
         self as u8
     }
     fn restorable(c: u8) -> Option<Self> {
         // a state is never taken in Configuration Mode (see GET_FMU_STATE), nor after Fatal
-        State::ALL
-            .get(usize::from(c))
-            .copied()
-            .filter(|s| !matches!(s, State::ConfigurationMode | State::Fatal))
+        State::from_code(c).filter(|s| !matches!(s, State::ConfigurationMode | State::Fatal))
     }
     fn initialized(self) -> Option<bool> {
         match self {
@@ -82,8 +57,8 @@ impl MachineState for State {
             _ => Some(true),
         }
     }
-    fn label(self) -> &'static str {
-        self.name()
+    fn name(self) -> &'static str {
+        self.spec_name()
     }
 }
 
@@ -98,21 +73,8 @@ const F: u8 = State::Fatal.bit();
 /// with a logged "not supported".
 const LIVE: u8 = I | C | IM | S | T | E;
 
-/// An exported function: its C name and the states in which it may be called.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Func {
-    /// C name, e.g. `fmi3DoStep`.
-    pub name: &'static str,
-    /// Allowed states, one [`State::bit`] each.
-    pub allowed: u8,
-}
-
-impl Func {
-    /// Whether the function may be called in `s`.
-    pub fn allows(&self, s: State) -> bool {
-        self.allowed & s.bit() != 0
-    }
-}
+/// An exported FMI 3.0 function and the states in which it may be called.
+pub type Func = Function<State>;
 
 funcs! {
     SET_DEBUG_LOGGING = "fmi3SetDebugLogging": LIVE;
