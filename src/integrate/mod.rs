@@ -6,6 +6,7 @@
 //! `t0 + k h`, never accumulated, and the end time is set to the requested end exactly.
 
 pub mod events;
+pub mod exchange;
 pub mod rk4;
 
 pub use crate::model::rhs::{LoadedChain, OdeSystem, SizedChain, StepObserver, SwitchedSystem};

@@ -499,6 +499,35 @@ impl Chain {
         }
     }
 
+    /// Number of event indicators for an importer's root finder (Model Exchange): a fixed
+    /// `N + 2` whatever laws are on — the cable's two, the contact's, one per joint's stop.
+    pub fn event_indicator_count(&self) -> usize {
+        self.n + 2
+    }
+
+    /// The event indicators at `x` in `regimes` into `z` ([`Chain::event_indicator_count`]
+    /// values): the guards of [`Chain::guards`] in a fixed layout — `z[0..2]` the cable's,
+    /// `z[2]` the contact's, `z[3 + i]` joint `i + 1`'s stop — with 1 for a law that is off. Each
+    /// is ≥ 0 while the mode holds; one turning negative is an event, after which the mode is
+    /// that of the laws there ([`Chain::regimes_at`]) and the indicators are ≥ 0 again.
+    pub fn event_indicators(&self, x: &[f64], regimes: &Regimes, z: &mut [f64]) {
+        let (n, lay) = (self.n, self.layout());
+        z[..n + 2].iter_mut().for_each(|v| *v = 1.0);
+        if let Some(imp) = &self.impactor {
+            let e = x[n] - x[lay.y_m()] - imp.l_d;
+            let e_dot = x[lay.v() + n] - x[lay.v_m()];
+            z[..2].copy_from_slice(&imp.guards(regimes.cable, e, e_dot));
+        }
+        if let Some(c) = &self.contact {
+            z[2] = c.guard(regimes.contact, x[n], x[lay.y_h()]);
+        }
+        if self.stops.any() {
+            for i in 0..n - 1 {
+                z[3 + i] = self.stops.guard(regimes.stops[i], i, self.alpha(x, i));
+            }
+        }
+    }
+
     /// [`Chain::derivative`] with the laws' sign tests (`regimes = None`) or their regimes
     /// frozen, compiled for `N` links, or for any number of links when `N = 0`.
     #[inline(always)]
