@@ -197,6 +197,13 @@ impl Instance {
     pub fn simulation(&self) -> Option<&Simulation> {
         self.sim.as_ref()
     }
+    /// The running simulation for a Model Exchange importer, which sets its time and states
+    /// directly: every derived value (outputs) is dropped first, so that what is read next is
+    /// computed at the state as set.
+    pub fn simulation_mut(&mut self) -> Option<&mut Simulation> {
+        self.invalidate();
+        self.sim.as_mut()
+    }
     /// Whether [`Instance::initialize`] has succeeded.
     pub fn is_initialized(&self) -> bool {
         self.sim.is_some()

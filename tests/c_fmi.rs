@@ -10,7 +10,6 @@ mod c_support;
 
 use c_support::{build, compile, compiler, field, out_dir, root, run, Lang};
 use sstruct::instance::Instance;
-use sstruct::package::FMI2_CS_FUNCTIONS;
 use std::path::{Path, PathBuf};
 
 /// `$OUT_DIR`, where build.rs writes `sstruct_fmi2_rust.h`.
@@ -40,11 +39,12 @@ fn exported_fmi2_functions_match_the_official_prototypes() {
         .lines()
         .filter_map(|l| l.strip_prefix("function "))
         .collect();
-    // the C file's list is the packager's list of the 34 CS functions, in order
-    assert_eq!(checked, FMI2_CS_FUNCTIONS, "{text}");
+    // the C file's list is the packager's list of the 34 CS and 10 ME functions, in order
+    let want: Vec<&str> = sstruct::package::fmi2_functions().collect();
+    assert_eq!(checked, want, "{text}");
     assert!(text.contains("fmi2GetVersion 2.0\n"), "{text}");
     assert!(text.contains("fmi2GetTypesPlatform default\n"), "{text}");
-    assert!(text.contains("checked 34 functions, 0 failed"), "{text}");
+    assert!(text.contains("checked 44 functions, 0 failed"), "{text}");
 }
 
 #[test]

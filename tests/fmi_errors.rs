@@ -503,11 +503,11 @@ fn bad_instantiation_returns_null_with_a_logged_reason() {
         Some("http://example.com/r"),
     );
     assert!(m.contains("only file: URIs"), "{m}");
-    // Model Exchange is refused
+    // an interface type that is neither Model Exchange nor Co-Simulation is refused, by value
     unsafe {
         let c = fmi2Instantiate(
             c"beam".as_ptr(),
-            fmi2ModelExchange,
+            7,
             c"g".as_ptr(),
             ptr::null(),
             &imp.callbacks,
@@ -515,7 +515,11 @@ fn bad_instantiation_returns_null_with_a_logged_reason() {
             0,
         );
         assert!(c.is_null());
-        assert!(imp.book.last().message.contains("Co-Simulation only"));
+        let m = imp.book.last().message;
+        assert!(
+            m.contains("fmuType = 7 is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"),
+            "{m}"
+        );
         // NULL callbacks: nothing to log through, but no crash
         let g = std::ffi::CString::new(description::guid(6)).unwrap();
         let c = fmi2Instantiate(

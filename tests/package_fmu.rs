@@ -2,7 +2,7 @@
 //! (against a real C compiler's shared objects and binutils' `nm`), and the error messages.
 
 use sstruct::description::{self, model_description};
-use sstruct::package::{self, elf, platform, PackageError, FMI2_CS_FUNCTIONS};
+use sstruct::package::{self, elf, platform, PackageError};
 use std::collections::BTreeSet;
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -52,6 +52,11 @@ fn c_library(dir: &Path, body: &str) -> PathBuf {
 
 /// A shared library exporting `names` as functions (the packager checks symbols, not behaviour;
 /// the FMU that runs is tested with the real library in tests/python).
+/// Every FMI 2.0 function the packager requires (Co-Simulation and Model Exchange).
+fn fmi2_names() -> Vec<&'static str> {
+    package::fmi2_functions().collect()
+}
+
 fn exporting(dir: &Path, names: &[&str]) -> PathBuf {
     let body: String = names
         .iter()
@@ -179,8 +184,7 @@ fn a_library_needing_a_non_system_library_is_refused() {
         .status()
         .unwrap()
         .success());
-    let body: String = FMI2_CS_FUNCTIONS
-        .iter()
+    let body: String = package::fmi2_functions()
         .map(|n| format!("int helper(void); int {n}(void) {{ return helper(); }}\n"))
         .collect();
     std::fs::write(dir.join("lib.c"), body).unwrap();
@@ -221,7 +225,7 @@ fn the_crates_own_library_exports_the_fmi_and_its_glibc_is_judged_by_the_floor()
         .unwrap()
         .into_iter()
         .collect();
-    for f in FMI2_CS_FUNCTIONS {
+    for f in package::fmi2_functions() {
         assert!(exported.contains(f), "{f}");
     }
     let (needed, versions) = readelf_dependencies(&lib);
@@ -261,9 +265,10 @@ fn a_library_without_the_fmi_functions_is_refused_with_their_names() {
     let out = dir.join("x.fmu");
     match package::write_fmu(6, &lib, &out) {
         Err(PackageError::MissingFunctions { missing, .. }) => {
-            assert_eq!(missing.len(), 32);
+            assert_eq!(missing.len(), 42);
             assert!(!missing.contains(&"fmi2Instantiate"));
             assert!(missing.contains(&"fmi2GetDirectionalDerivative"));
+            assert!(missing.contains(&"fmi2GetDerivatives"));
         }
         other => panic!("expected MissingFunctions, got {other:?}"),
     }
@@ -300,7 +305,7 @@ fn sizes_out_of_range_are_refused_before_the_library_is_read() {
 #[test]
 fn the_archive_has_the_fmi_layout_and_the_generated_contents() {
     let dir = scratch("layout");
-    let lib = exporting(&dir, &FMI2_CS_FUNCTIONS);
+    let lib = exporting(&dir, &fmi2_names());
     for n in [2, 6, 50] {
         let out = dir.join(format!("nested/dir/sstruct{n}.fmu"));
         let summary = package::write_fmu(n, &lib, &out).unwrap();
@@ -502,7 +507,7 @@ fn the_command_writes_an_fmu_and_prints_the_description() {
     assert_eq!(xml, model_description(3));
 
     let dir = scratch("cli");
-    let lib = exporting(&dir, &FMI2_CS_FUNCTIONS);
+    let lib = exporting(&dir, &fmi2_names());
     let out = dir.join("beam.fmu");
     let (ok, msg, err) = sstruct_fmu(&[
         "--links",

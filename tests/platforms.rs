@@ -4,7 +4,7 @@
 //!   no `GLIBC_` symbol version newer than 2.17; `objdump -p`: no library beyond libc, libm,
 //!   libgcc_s, libdl, libpthread, ld-linux);
 //! - `binaries/win64/sstruct.dll`: `x86_64-w64-mingw32-objdump -p` shows only system DLLs
-//!   imported and exactly the 34 `fmi2*` and 75 `fmi3*` functions plus the `sstruct_*` functions of
+//!   imported and exactly the 44 `fmi2*` and 75 `fmi3*` functions plus the `sstruct_*` functions of
 //!   `include/sstruct.h` exported;
 //! - the N = 6 FMU is at most 1.5 MB;
 //! - under Wine (`/usr/lib/wine/wine64`, `WINEDEBUG=-all`, a `WINEPREFIX` in this test's scratch
@@ -339,11 +339,7 @@ fn win64_dll_imports_only_system_dlls_and_exports_exactly_the_api() {
         .filter(|n| n.starts_with("sstruct_"))
         .collect();
     let c_api = want.len();
-    want.extend(
-        sstruct::package::FMI2_CS_FUNCTIONS
-            .iter()
-            .map(|s| s.to_string()),
-    );
+    want.extend(sstruct::package::fmi2_functions().map(|s| s.to_string()));
     // one cdylib serves both FMUs: the 75 fmi3* functions of the FMI 3.0 FMU too
     want.extend(
         sstruct::package::fmi3::FMI3_FUNCTIONS
@@ -351,7 +347,7 @@ fn win64_dll_imports_only_system_dlls_and_exports_exactly_the_api() {
             .map(|s| s.to_string()),
     );
     eprintln!(
-        "win64: {} exports (34 fmi2* + 75 fmi3* + {c_api} sstruct_*)",
+        "win64: {} exports (44 fmi2* + 75 fmi3* + {c_api} sstruct_*)",
         exports.len()
     );
     assert_eq!(

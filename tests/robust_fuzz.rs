@@ -831,7 +831,9 @@ impl<'e> World<'e> {
             0..=17 => {}
             18 => (name, must) = (null(), Some(false)),
             19 => (name, must) = (c"".as_ptr(), None),
-            20 => (ty, must) = (MODEL_EXCHANGE, Some(false)),
+            // a Model Exchange instance is valid; this fuzzer models the Co-Simulation machine,
+            // so it is freed at once (tests/robust_fuzz_me.rs fuzzes the Model Exchange one)
+            20 => (ty, must) = (MODEL_EXCHANGE, Some(true)),
             21 => (ty, must) = (7, Some(false)),
             22 => (guid, must) = (env.guids[1 - k].as_ptr(), Some(false)),
             23 => (guid, must) = (null(), Some(false)),
@@ -883,6 +885,11 @@ impl<'e> World<'e> {
                 "fmi2Instantiate variant {} returned NULL without logging why",
                 variant
             )));
+        }
+        if !c.is_null() && ty == MODEL_EXCHANGE {
+            // SAFETY: just created.
+            unsafe { fmi2FreeInstance(c) };
+            return Ok(());
         }
         if !c.is_null() {
             sink.clear();

@@ -26,8 +26,9 @@
 #include <stdio.h>
 #include <string.h>
 
-/* The 34 functions of FMI 2.0 Co-Simulation: the common ones and the CS-specific ones. */
-#define FMI2_CS_FUNCTIONS(X)                                                                     \
+/* The 44 functions of FMI 2.0: the common ones, the Co-Simulation ones, the Model Exchange
+ * ones (the packager's lists FMI2_CS_FUNCTIONS and FMI2_ME_FUNCTIONS, in order). */
+#define FMI2_FUNCTIONS(X)                                                                     \
     X(fmi2GetTypesPlatform)                                                                      \
     X(fmi2GetVersion)                                                                            \
     X(fmi2SetDebugLogging)                                                                       \
@@ -61,7 +62,17 @@
     X(fmi2GetRealStatus)                                                                         \
     X(fmi2GetIntegerStatus)                                                                      \
     X(fmi2GetBooleanStatus)                                                                      \
-    X(fmi2GetStringStatus)
+    X(fmi2GetStringStatus)                                                                       \
+    X(fmi2EnterEventMode)                                                                        \
+    X(fmi2NewDiscreteStates)                                                                     \
+    X(fmi2EnterContinuousTimeMode)                                                               \
+    X(fmi2CompletedIntegratorStep)                                                               \
+    X(fmi2SetTime)                                                                               \
+    X(fmi2SetContinuousStates)                                                                   \
+    X(fmi2GetDerivatives)                                                                        \
+    X(fmi2GetEventIndicators)                                                                    \
+    X(fmi2GetContinuousStates)                                                                   \
+    X(fmi2GetNominalsOfContinuousStates)
 
 /* ---- the platform types: each Rust alias is the official type ---- */
 #define SAME_TYPE(rust, official)                                                                \
@@ -112,6 +123,20 @@ SAME_MEMBER(freeMemory, fmi2CallbackFreeMemory);
 SAME_MEMBER(stepFinished, fmi2StepFinished);
 SAME_MEMBER(componentEnvironment, fmi2ComponentEnvironment);
 
+/* ---- the event-info struct of fmi2NewDiscreteStates: same size, same members ---- */
+_Static_assert(sizeof(rust_fmi2EventInfo) == sizeof(fmi2EventInfo), "fmi2EventInfo size differs");
+#define SAME_EVENT_MEMBER(member, official)                                                      \
+    _Static_assert(offsetof(rust_fmi2EventInfo, member) == offsetof(fmi2EventInfo, member),     \
+                   "offset of " #member " differs");                                             \
+    _Static_assert(_Generic(((rust_fmi2EventInfo *)0)->member, official: 1, default: 0),         \
+                   "type of " #member " differs")
+SAME_EVENT_MEMBER(newDiscreteStatesNeeded, fmi2Boolean);
+SAME_EVENT_MEMBER(terminateSimulation, fmi2Boolean);
+SAME_EVENT_MEMBER(nominalsOfContinuousStatesChanged, fmi2Boolean);
+SAME_EVENT_MEMBER(valuesOfContinuousStatesChanged, fmi2Boolean);
+SAME_EVENT_MEMBER(nextEventTimeDefined, fmi2Boolean);
+SAME_EVENT_MEMBER(nextEventTime, fmi2Real);
+
 typedef void (*any_function)(void);
 struct checked {
     const char *name;
@@ -123,7 +148,7 @@ int main(void)
     /* each exported function assigned to the official pointer type; then kept, type-erased,
      * in a table to be listed (a cast between function pointer types is well-defined) */
 #define ENTRY(f) {#f, (any_function)(f##TYPE *){f}},
-    const struct checked table[] = {FMI2_CS_FUNCTIONS(ENTRY)};
+    const struct checked table[] = {FMI2_FUNCTIONS(ENTRY)};
 #undef ENTRY
     size_t n = sizeof table / sizeof table[0];
     int failures = 0;

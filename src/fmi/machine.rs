@@ -40,8 +40,13 @@ pub trait MachineState: Copy + PartialEq + std::fmt::Debug {
     /// Its name, as in the FMI specification.
     fn name(self) -> &'static str;
     /// Its bit in a [`Function`] mask.
-    fn bit(self) -> u8 {
+    fn bit(self) -> u16 {
         1 << self.code()
+    }
+    /// Whether only a Model Exchange instance (`Some(true)`) or only a Co-Simulation one
+    /// (`Some(false)`) is ever in this state; `None` for the states both pass through.
+    fn model_exchange(self) -> Option<bool> {
+        None
     }
 }
 
@@ -51,7 +56,7 @@ pub struct Function<S> {
     /// C name, e.g. `fmi2DoStep`.
     pub name: &'static str,
     /// Allowed states, one [`MachineState::bit`] each.
-    pub allowed: u8,
+    pub allowed: u16,
     machine: PhantomData<fn() -> S>,
 }
 
@@ -65,7 +70,7 @@ impl<S> Copy for Function<S> {}
 
 impl<S> Function<S> {
     /// The function `name` allowed in the states of mask `allowed`.
-    pub const fn new(name: &'static str, allowed: u8) -> Self {
+    pub const fn new(name: &'static str, allowed: u16) -> Self {
         Function {
             name,
             allowed,
@@ -118,8 +123,8 @@ macro_rules! states {
             }
 
             /// The state's bit in a function's mask.
-            pub const fn bit(self) -> u8 {
-                1 << self as u8
+            pub const fn bit(self) -> u16 {
+                1 << self as u16
             }
 
             /// Its name, as in the FMI specification.

@@ -1,4 +1,4 @@
-//! The version-neutral FMI core: what FMI 2.0 and FMI 3.0 Co-Simulation share, so that each
+//! The version-neutral FMI core: what FMI 2.0 and FMI 3.0 share, so that each
 //! version's face ([`crate::fmi2`], [`crate::fmi3`]) keeps only its C types, its exported
 //! functions, its state table and what its standard changes.
 //!
@@ -7,6 +7,8 @@
 //! - [`session`]: the instance state both versions keep (beam, state, logger, experiment, last
 //!   successful time) and its safe methods: experiment, initialisation, the communication step,
 //!   reading a variable, the FMU state.
+//! - [`exchange`]: Model Exchange on a session (states, derivatives, event indicators, the mode
+//!   switched at events).
 //! - [`entry`]: the shape of every exported function (tag, `catch_unwind`, state check, status
 //!   and logged reason) and the pointer helpers.
 //! - [`log`]: the copy of the importer's logger, message formatting and filtering by category
@@ -19,6 +21,7 @@
 use std::os::raw::c_int;
 
 pub mod entry;
+pub mod exchange;
 pub mod log;
 pub mod machine;
 pub mod session;

@@ -206,6 +206,10 @@ pub struct Session<S: MachineState> {
     warned: bool,
     /// The warning a read owes the caller, returned by [`Session::reads_done`].
     warning: Option<String>,
+    /// Whether the instance was made for Model Exchange (else Co-Simulation).
+    pub(crate) model_exchange: bool,
+    /// Workspace of the Model Exchange evaluations ([`super::exchange`]), sized at first use.
+    pub(crate) scratch: Vec<f64>,
 }
 
 impl<S: MachineState> Session<S> {
@@ -224,6 +228,8 @@ impl<S: MachineState> Session<S> {
             discarded: false,
             warned: false,
             warning: None,
+            model_exchange: false,
+            scratch: Vec::new(),
         }
     }
 
@@ -305,6 +311,15 @@ impl<S: MachineState> Session<S> {
                 self.warned = false;
                 Ok((Outcome::Discard(reason), t_last_good))
             }
+        }
+    }
+
+    /// Marks a refused evaluation (a Model Exchange call with a non-finite input): outputs read
+    /// at the last finite inputs until the next success, as after a discarded step.
+    pub(crate) fn mark_discarded(&mut self) {
+        if !self.discarded {
+            self.discarded = true;
+            self.warned = false;
         }
     }
 
@@ -408,6 +423,23 @@ impl<S: MachineState> Session<S> {
                 "the FMU state is for N = {} links, {context} N = {}{hint}",
                 s.n, self.n
             ));
+        }
+        if let Some(me) = s.state.model_exchange() {
+            if me != self.model_exchange {
+                let kind = |me: bool| {
+                    if me {
+                        "Model Exchange"
+                    } else {
+                        "Co-Simulation"
+                    }
+                };
+                return Err(format!(
+                    "the FMU state was taken in {} state {}; this is a {} instance",
+                    kind(me),
+                    s.state.name(),
+                    kind(self.model_exchange)
+                ));
+            }
         }
         self.inst = s.inst.clone();
         self.state = s.state;

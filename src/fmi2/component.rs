@@ -22,20 +22,25 @@ pub const COMPONENT_MAGIC: u64 = 0x5353_5452_5543_5446; // "SSTRUCTF"
 pub type Component = FmuInstance<FmiState>;
 
 impl Component {
-    /// `fmi2Instantiate`: checks the interface type, the instance name, the resources and the
-    /// GUID, in that order, before allocating the beam.
+    /// `fmi2Instantiate`: checks the interface type (`fmi2ModelExchange` = 0 or
+    /// `fmi2CoSimulation` = 1), the instance name, the resources and the GUID, in that order,
+    /// before allocating the beam.
     pub fn instantiate(
         instance_name: Option<&str>,
-        co_simulation: bool,
+        fmu_type: i32,
         guid: Option<&str>,
         resource_location: Option<&str>,
         log: Logger,
     ) -> CallResult<Component> {
-        if !co_simulation {
-            return Err(
-                "fmuType is not fmi2CoSimulation: this FMU implements Co-Simulation only".into(),
-            );
-        }
+        let model_exchange = match fmu_type {
+            0 => true,
+            1 => false,
+            other => {
+                return Err(format!(
+                    "fmuType = {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"
+                ))
+            }
+        };
         match instance_name {
             Some(s) if !s.is_empty() => {}
             _ => return Err("instanceName is NULL or empty".into()),
@@ -76,9 +81,11 @@ impl Component {
                 }
             ));
         }
+        let mut core = Session::new(n, defaults, FmiState::Instantiated, log);
+        core.model_exchange = model_exchange;
         Ok(Component {
             magic: COMPONENT_MAGIC,
-            core: Session::new(n, defaults, FmiState::Instantiated, log),
+            core,
             id: expected,
         })
     }
@@ -107,9 +114,27 @@ impl Component {
     }
 
     /// `fmi2ExitInitializationMode`: validates every parameter and computes the initial state
-    /// (the static equilibrium when `init_static`).
+    /// (the static equilibrium when `init_static`); then StepComplete (Co-Simulation) or
+    /// EventMode (Model Exchange).
     pub fn exit_initialization_mode(&mut self) -> CallResult {
-        self.core.initialize(FmiState::StepComplete)
+        let next = if self.core.model_exchange {
+            FmiState::EventMode
+        } else {
+            FmiState::StepComplete
+        };
+        self.core.initialize(next)
+    }
+
+    /// `fmi2EnterEventMode`.
+    pub fn enter_event_mode(&mut self) -> CallResult {
+        self.core.state = FmiState::EventMode;
+        Ok(Outcome::Ok)
+    }
+
+    /// `fmi2EnterContinuousTimeMode`.
+    pub fn enter_continuous_time_mode(&mut self) -> CallResult {
+        self.core.state = FmiState::ContinuousTimeMode;
+        Ok(Outcome::Ok)
     }
 
     /// `fmi2Terminate`.
@@ -161,11 +186,13 @@ impl Component {
         let ok = match self.core.state {
             FmiState::Instantiated => input || (f.variability != Variability::Constant && exact),
             FmiState::InitializationMode => input || exact,
-            FmiState::StepComplete => input,
+            FmiState::StepComplete | FmiState::EventMode | FmiState::ContinuousTimeMode => input,
             _ => false,
         };
         let hint = match self.core.state {
-            FmiState::StepComplete => " (only inputs can)",
+            FmiState::StepComplete | FmiState::EventMode | FmiState::ContinuousTimeMode => {
+                " (only inputs can)"
+            }
             _ => " (only inputs and parameters with initial=\"exact\" can)",
         };
         settable(&v.name(), f, self.core.state, ok, hint)

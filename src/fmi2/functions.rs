@@ -1,5 +1,5 @@
-//! The 34 exported FMI 2.0 common and Co-Simulation functions, with the exact C signatures of
-//! `fmi2FunctionTypes.h`.
+//! The 44 exported FMI 2.0 functions — the common ones, Co-Simulation's and Model
+//! Exchange's — with the exact C signatures of `fmi2FunctionTypes.h`.
 //!
 //! Every function that takes an instance has the same shape, [`with_component`]: a NULL or
 //! foreign instance is refused, the body runs inside `catch_unwind` (a panic becomes `fmi2Fatal`
@@ -121,7 +121,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             }
             Component::instantiate(
                 name,
-                fmuType == fmi2CoSimulation,
+                fmuType,
                 guid.as_deref(),
                 location.as_deref(),
                 log.clone(),
@@ -673,6 +673,174 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     )
 }
 
+// ---------------------------------------------------------------------------------------------
+// Model Exchange (FMI 2.0 §3.2): the importer integrates, the core's `fmi::exchange` answers
+
+/// `fmi2EnterEventMode`: from Continuous-Time Mode (or again in Event Mode).
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+    with_component(c, m::ENTER_EVENT_MODE, String::new, |comp| {
+        comp.enter_event_mode()
+    })
+}
+
+/// `fmi2NewDiscreteStates`: switches the mode of every piecewise law to the one its sign test
+/// gives at the current state (one pass: `newDiscreteStatesNeeded` false); no time events.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(
+    c: fmi2Component,
+    fmi2eventInfo: *mut fmi2EventInfo,
+) -> fmi2Status {
+    with_component(c, m::NEW_DISCRETE_STATES, String::new, |comp| {
+        let info = out(fmi2eventInfo, "fmi2eventInfo")?;
+        let (outcome, update) = comp.core.new_discrete_states()?;
+        comp.core.log.call(|| {
+            format!(
+                "  mode changed = {}, terminate = {}",
+                update.mode_changed, update.terminate
+            )
+        });
+        *info = fmi2EventInfo {
+            newDiscreteStatesNeeded: fmi2False,
+            terminateSimulation: fmi2Boolean::from(update.terminate),
+            nominalsOfContinuousStatesChanged: fmi2False,
+            valuesOfContinuousStatesChanged: fmi2False,
+            nextEventTimeDefined: fmi2False,
+            nextEventTime: 0.0,
+        };
+        Ok(outcome)
+    })
+}
+
+/// `fmi2EnterContinuousTimeMode`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+    with_component(c, m::ENTER_CONTINUOUS_TIME_MODE, String::new, |comp| {
+        comp.enter_continuous_time_mode()
+    })
+}
+
+/// `fmi2CompletedIntegratorStep`: raises the running maxima to the accepted state; never asks
+/// for an event (every switch has an indicator), asks to terminate when the state has left the
+/// model.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: fmi2Component,
+    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    enterEventMode: *mut fmi2Boolean,
+    terminateSimulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::COMPLETED_INTEGRATOR_STEP,
+        || format!("noSetFMUStatePriorToCurrentPoint = {noSetFMUStatePriorToCurrentPoint}"),
+        |comp| {
+            let enter = out(enterEventMode, "enterEventMode")?;
+            let terminate = out(terminateSimulation, "terminateSimulation")?;
+            let (outcome, stop) = comp.core.completed_integrator_step()?;
+            *enter = fmi2False;
+            *terminate = fmi2Boolean::from(stop);
+            Ok(outcome)
+        },
+    )
+}
+
+/// `fmi2SetTime`: the time (s) of the states and inputs that follow.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    with_component(
+        c,
+        m::SET_TIME,
+        || format!("time = {time}"),
+        |comp| comp.core.set_time(time),
+    )
+}
+
+/// `fmi2SetContinuousStates`: `nx` states in the order of `<Derivatives>`; Discard (nothing
+/// taken) if one is not finite.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetContinuousStates(
+    c: fmi2Component,
+    x: *const fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::SET_CONTINUOUS_STATES,
+        || format!("nx = {nx}"),
+        |comp| comp.core.set_continuous_states(slice(x, nx, "x")?),
+    )
+}
+
+/// `fmi2GetDerivatives`: the right-hand side in the current mode.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDerivatives(
+    c: fmi2Component,
+    derivatives: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::GET_DERIVATIVES,
+        || format!("nx = {nx}"),
+        |comp| {
+            comp.core
+                .get_derivatives(slice_mut(derivatives, nx, "derivatives")?)
+        },
+    )
+}
+
+/// `fmi2GetEventIndicators`: `N + 2` indicators, each ≥ 0 while the mode holds.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetEventIndicators(
+    c: fmi2Component,
+    eventIndicators: *mut fmi2Real,
+    ni: usize,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::GET_EVENT_INDICATORS,
+        || format!("ni = {ni}"),
+        |comp| {
+            comp.core
+                .get_event_indicators(slice_mut(eventIndicators, ni, "eventIndicators")?)
+        },
+    )
+}
+
+/// `fmi2GetContinuousStates`.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetContinuousStates(
+    c: fmi2Component,
+    x: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::GET_CONTINUOUS_STATES,
+        || format!("nx = {nx}"),
+        |comp| comp.core.get_continuous_states(slice_mut(x, nx, "x")?),
+    )
+}
+
+/// `fmi2GetNominalsOfContinuousStates`: the states' scales, from the parameters as set.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: fmi2Component,
+    x_nominal: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    with_component(
+        c,
+        m::GET_NOMINALS_OF_CONTINUOUS_STATES,
+        || format!("nx = {nx}"),
+        |comp| {
+            comp.core
+                .get_nominals(slice_mut(x_nominal, nx, "x_nominal")?)
+        },
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -682,7 +850,7 @@ mod tests {
 
     fn component() -> Box<Component> {
         let log = Logger::with_sink(None, "t", false);
-        let comp = Component::instantiate(Some("t"), true, Some(&description::guid(6)), None, log);
+        let comp = Component::instantiate(Some("t"), 1, Some(&description::guid(6)), None, log);
         Box::new(comp.expect("instantiate"))
     }
 

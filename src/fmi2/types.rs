@@ -111,3 +111,21 @@ pub struct fmi2CallbackFunctions {
 pub const fmi2TypesPlatform: &[u8] = b"default\0";
 /// Value of `fmi2GetVersion`.
 pub const fmi2Version: &[u8] = b"2.0\0";
+
+/// `fmi2EventInfo` of `fmi2FunctionTypes.h`: what `fmi2NewDiscreteStates` reports.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct fmi2EventInfo {
+    /// Whether another `fmi2NewDiscreteStates` is needed (event iteration).
+    pub newDiscreteStatesNeeded: fmi2Boolean,
+    /// Whether the simulation should stop.
+    pub terminateSimulation: fmi2Boolean,
+    /// Whether the nominals of the continuous states changed.
+    pub nominalsOfContinuousStatesChanged: fmi2Boolean,
+    /// Whether the continuous states changed (then re-read them).
+    pub valuesOfContinuousStatesChanged: fmi2Boolean,
+    /// Whether `nextEventTime` is a time event.
+    pub nextEventTimeDefined: fmi2Boolean,
+    /// The next time event (s), if defined.
+    pub nextEventTime: fmi2Real,
+}

@@ -62,16 +62,16 @@ impl MachineState for State {
     }
 }
 
-const I: u8 = State::Instantiated.bit();
-const C: u8 = State::ConfigurationMode.bit();
-const IM: u8 = State::InitializationMode.bit();
-const S: u8 = State::StepMode.bit();
-const T: u8 = State::Terminated.bit();
-const E: u8 = State::Error.bit();
-const F: u8 = State::Fatal.bit();
+const I: u16 = State::Instantiated.bit();
+const C: u16 = State::ConfigurationMode.bit();
+const IM: u16 = State::InitializationMode.bit();
+const S: u16 = State::StepMode.bit();
+const T: u16 = State::Terminated.bit();
+const E: u16 = State::Error.bit();
+const F: u16 = State::Fatal.bit();
 /// Every state but Fatal: where a function that is not offered may be called, to be answered
 /// with a logged "not supported".
-const LIVE: u8 = I | C | IM | S | T | E;
+const LIVE: u16 = I | C | IM | S | T | E;
 
 /// An exported FMI 3.0 function and the states in which it may be called.
 pub type Func = Function<State>;

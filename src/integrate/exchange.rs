@@ -15,6 +15,7 @@ use crate::model::chain::Layout;
 use crate::model::jacobian;
 use crate::model::loads::Loads;
 use crate::model::maxima;
+use crate::model::params::Params;
 
 /// Number of running maxima at the end of the state vector, not exchanged.
 const MAXIMA: usize = 3;
@@ -28,6 +29,27 @@ pub fn continuous_state_count(n: usize) -> usize {
 /// [`crate::model::chain::Chain::event_indicators`]).
 pub fn event_indicator_count(n: usize) -> usize {
     n + 2
+}
+
+/// The nominal magnitudes of the continuous states of a beam with parameters `p` into `out`
+/// (see [`Simulation::nominals`]); needs no initial state, so an importer may ask before
+/// initialisation.
+pub fn nominals(p: &Params, out: &mut [f64]) {
+    let n = p.n;
+    let lay = Layout { n };
+    let length = n as f64 * p.l;
+    let speed = (2.0 * p.g.abs() * p.l).sqrt().max(1.0);
+    let energy = (n as f64 * p.m * p.g.abs() * length).max(1.0);
+    out[..=n].iter_mut().for_each(|v| *v = length);
+    out[lay.v()..lay.v() + n + 1]
+        .iter_mut()
+        .for_each(|v| *v = speed);
+    out[lay.y_m()] = (p.l_d + p.drop_height).max(length);
+    out[lay.v_m()] = speed.max((2.0 * p.g.abs() * p.drop_height).sqrt());
+    out[lay.e_diss()] = energy;
+    out[lay.w_ext()] = energy;
+    out[lay.y_h()] = length;
+    out[lay.v_h()] = speed.max(p.v_h.abs());
 }
 
 /// Why a continuous state from the importer was refused.
@@ -131,22 +153,7 @@ impl Simulation {
     /// (m/s), and the energies by the links' weight over the beam's length, `N m g N l`, or
     /// 1 J where that is smaller (J).
     pub fn nominals(&self, out: &mut [f64]) {
-        let p = &self.params;
-        let n = p.n;
-        let lay = Layout { n };
-        let length = n as f64 * p.l;
-        let speed = (2.0 * p.g.abs() * p.l).sqrt().max(1.0);
-        let energy = (n as f64 * p.m * p.g.abs() * length).max(1.0);
-        out[..=n].iter_mut().for_each(|v| *v = length);
-        out[lay.v()..lay.v() + n + 1]
-            .iter_mut()
-            .for_each(|v| *v = speed);
-        out[lay.y_m()] = (p.l_d + p.drop_height).max(length);
-        out[lay.v_m()] = speed.max((2.0 * p.g.abs() * p.drop_height).sqrt());
-        out[lay.e_diss()] = energy;
-        out[lay.w_ext()] = energy;
-        out[lay.y_h()] = length;
-        out[lay.v_h()] = speed.max(p.v_h.abs());
+        nominals(&self.params, out)
     }
 
     /// `J · (dx, du)` in the continuous states (`dx`, [`continuous_state_count`] values) and the

@@ -423,7 +423,8 @@ impl Simulation {
         }
     }
 
-    fn angle_out_of_range(&self) -> Option<String> {
+    /// Why the state has left the model (a link or joint angle beyond pi/2), if it has.
+    pub fn angle_out_of_range(&self) -> Option<String> {
         let n = self.params.n;
         let l = self.params.l;
         let p = &self.x[..=n];

@@ -67,6 +67,27 @@ pub const FMI2_CS_FUNCTIONS: [&str; 34] = [
     "fmi2GetStringStatus",
 ];
 
+/// The 10 FMI 2.0 functions of Model Exchange, which the same binary exports
+/// (`<ModelExchange>` beside `<CoSimulation>`).
+pub const FMI2_ME_FUNCTIONS: [&str; 10] = [
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
+];
+
+/// Every FMI 2.0 function the binary exports: [`FMI2_CS_FUNCTIONS`], then
+/// [`FMI2_ME_FUNCTIONS`].
+pub fn fmi2_functions() -> impl Iterator<Item = &'static str> {
+    FMI2_CS_FUNCTIONS.into_iter().chain(FMI2_ME_FUNCTIONS)
+}
+
 /// The system libraries a shipped Linux binary may need: [`platform::LINUX_SYSTEM_LIBRARIES`].
 pub const ALLOWED_LIBRARIES: [&str; 7] = platform::LINUX_SYSTEM_LIBRARIES;
 
@@ -118,17 +139,17 @@ pub enum PackageError {
     UnexpectedExports {
         /// The file.
         path: PathBuf,
-        /// The exports that are neither one of [`FMI2_CS_FUNCTIONS`] nor `sstruct_*`.
+        /// The exports that are neither one of [`fmi2_functions`] nor `sstruct_*`.
         exports: Vec<String>,
     },
     /// A platform cannot be packaged: FMI 2.0 has no directory for it, it is given twice, or
     /// its binary could not be built.
     Platform(String),
-    /// The library does not export every FMI 2.0 Co-Simulation function.
+    /// The library does not export every FMI 2.0 function (Co-Simulation and Model Exchange).
     MissingFunctions {
         /// The file.
         path: PathBuf,
-        /// The missing function names, in [`FMI2_CS_FUNCTIONS`] order.
+        /// The missing function names, in [`fmi2_functions`] order.
         missing: Vec<&'static str>,
     },
 }
@@ -190,11 +211,11 @@ impl fmt::Display for PackageError {
             PackageError::Platform(why) => f.write_str(why),
             PackageError::MissingFunctions { path, missing } => write!(
                 f,
-                "{} does not export {} of the {} FMI 2.0 Co-Simulation functions an importer \
-                 loads ({}); is it the sstruct cdylib built with the FMI layer?",
+                "{} does not export {} of the {} FMI 2.0 functions an importer loads ({}); is \
+                 it the sstruct cdylib built with the FMI layer?",
                 path.display(),
                 missing.len(),
-                FMI2_CS_FUNCTIONS.len(),
+                fmi2_functions().count(),
                 missing.join(", ")
             ),
         }
@@ -260,14 +281,10 @@ impl BinaryInfo {
     }
 }
 
-/// The [`FMI2_CS_FUNCTIONS`] missing from `exported`, or an error naming them.
+/// The [`fmi2_functions`] missing from `exported`, or an error naming them.
 fn check_fmi_exports(path: &Path, exported: &[String]) -> Result<(), PackageError> {
     let exported: std::collections::HashSet<&str> = exported.iter().map(String::as_str).collect();
-    let missing: Vec<&'static str> = FMI2_CS_FUNCTIONS
-        .iter()
-        .copied()
-        .filter(|f| !exported.contains(f))
-        .collect();
+    let missing: Vec<&'static str> = fmi2_functions().filter(|f| !exported.contains(f)).collect();
     if missing.is_empty() {
         Ok(())
     } else {
@@ -279,7 +296,7 @@ fn check_fmi_exports(path: &Path, exported: &[String]) -> Result<(), PackageErro
 }
 
 /// Checks that `bytes` (read from `path`) are an x86-64 ELF shared library that exports every
-/// function of [`FMI2_CS_FUNCTIONS`], needs no library outside [`ALLOWED_LIBRARIES`] and no
+/// function of [`fmi2_functions`], needs no library outside [`ALLOWED_LIBRARIES`] and no
 /// glibc newer than [`platform::GLIBC_FLOOR`]: [`check_binary`] for linux64.
 pub fn check_library(path: &Path, bytes: &[u8]) -> Result<elf::Dependencies, PackageError> {
     match check_binary(Platform::X86_64Linux, path, bytes)? {
@@ -289,7 +306,7 @@ pub fn check_library(path: &Path, bytes: &[u8]) -> Result<elf::Dependencies, Pac
 }
 
 /// Checks that `bytes` (read from `path`) are a shared library of `platform` that an importer
-/// there can load: the right format and machine, every function of [`FMI2_CS_FUNCTIONS`]
+/// there can load: the right format and machine, every function of [`fmi2_functions`]
 /// exported, only system libraries needed — for Linux [`ALLOWED_LIBRARIES`] and glibc at most
 /// [`platform::GLIBC_FLOOR`]; for Windows [`platform::is_windows_system_dll`] DLLs and no export
 /// beyond the FMI functions and the `sstruct_*` C API. Returns what it needs.
@@ -356,7 +373,7 @@ fn check_binary_with(
             let extra: Vec<String> = exports
                 .iter()
                 .filter(|e| {
-                    !FMI2_CS_FUNCTIONS.contains(&e.as_str())
+                    !fmi2_functions().any(|f| f == e.as_str())
                         && !fmi3::FMI3_FUNCTIONS.contains(&e.as_str())
                         && !e.starts_with("sstruct_")
                 })

@@ -235,10 +235,22 @@ impl Importer {
         }
     }
 
-    /// `fmi2Instantiate` with these callbacks (the struct is a temporary copy, dropped after
-    /// the call, as FMIRS does).
+    /// `fmi2Instantiate` for Co-Simulation with these callbacks (the struct is a temporary
+    /// copy, dropped after the call, as FMIRS does).
     pub fn instantiate(
         &self,
+        name: &str,
+        guid: &str,
+        uri: Option<&str>,
+        logging_on: bool,
+    ) -> fmi2Component {
+        self.instantiate_as(fmi2CoSimulation, name, guid, uri, logging_on)
+    }
+
+    /// `fmi2Instantiate` for the interface `fmu_type` (see [`Importer::instantiate`]).
+    pub fn instantiate_as(
+        &self,
+        fmu_type: fmi2Type,
         name: &str,
         guid: &str,
         uri: Option<&str>,
@@ -251,7 +263,7 @@ impl Importer {
         let c = unsafe {
             fmi2Instantiate(
                 name.as_ptr(),
-                fmi2CoSimulation,
+                fmu_type,
                 guid.as_ptr(),
                 uri.as_ref().map_or(std::ptr::null(), |u| u.as_ptr()),
                 &*callbacks,
@@ -290,8 +302,24 @@ impl Fmu {
 
     /// A fresh instance for `n` links from the resources `res`, given the GUID `guid`.
     pub fn with_resources(n: usize, res: Resources, guid: &str, on: bool) -> Fmu {
+        Fmu::of_type(fmi2CoSimulation, n, res, guid, on)
+    }
+
+    /// A fresh Model Exchange instance for `n` links (named `beam`), call logging off.
+    pub fn model_exchange(n: usize) -> Fmu {
+        Fmu::of_type(
+            fmi2ModelExchange,
+            n,
+            Resources::links(n),
+            &description::guid(n),
+            false,
+        )
+    }
+
+    /// A fresh instance of interface `fmu_type` from the resources `res`.
+    pub fn of_type(fmu_type: fmi2Type, n: usize, res: Resources, guid: &str, on: bool) -> Fmu {
         let imp = Importer::new(true);
-        let c = imp.instantiate("beam", guid, Some(&res.uri()), on);
+        let c = imp.instantiate_as(fmu_type, "beam", guid, Some(&res.uri()), on);
         assert!(
             !c.is_null(),
             "fmi2Instantiate failed: {:?}",

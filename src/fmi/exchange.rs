@@ -1,0 +1,188 @@
+//! Model Exchange in the version-neutral core: what an importer's solver calls between and at
+//! events, on the [`Session`] of either version ([`crate::integrate::exchange`] does the
+//! physics). The faces check the call sequence and move the state machine; these methods check
+//! the arguments, refuse what would publish a non-finite number, and log why.
+
+use super::machine::MachineState;
+use super::session::{CallResult, Outcome, Session};
+use crate::integrate::exchange::{self, StateError};
+use crate::integrate::Simulation;
+
+/// What `NewDiscreteStates` reports: the mode is switched in one pass, so no further iteration
+/// is needed, the states and their nominals never jump, and there are no time events.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct EventUpdate {
+    /// Whether the laws' mode changed (each piecewise law's regime).
+    pub mode_changed: bool,
+    /// Whether the importer should stop: the state has left the model.
+    pub terminate: bool,
+}
+
+impl<S: MachineState> Session<S> {
+    /// Whether this instance was made for Model Exchange.
+    pub fn is_model_exchange(&self) -> bool {
+        self.model_exchange
+    }
+
+    /// The initialised simulation, its outputs dropped (the importer is about to change or read
+    /// the state).
+    fn sim_mut(&mut self) -> CallResult<&mut Simulation> {
+        self.inst
+            .simulation_mut()
+            .ok_or_else(|| "the instance is not initialised".to_string())
+    }
+
+    /// The initialised simulation.
+    fn sim(&self) -> CallResult<&Simulation> {
+        self.inst
+            .simulation()
+            .ok_or_else(|| "the instance is not initialised".to_string())
+    }
+
+    /// `Err` unless `got` is the expected count `want` of `what`.
+    fn check_count(got: usize, want: usize, what: &str) -> CallResult<()> {
+        if got == want {
+            Ok(())
+        } else {
+            Err(format!(
+                "{what}: {got} values asked for, this instance has {want}"
+            ))
+        }
+    }
+
+    /// Discard (with the reason) when an input as set is not finite: the right-hand side
+    /// would be NaN. The outputs then read at the last finite inputs, as after a discarded
+    /// Co-Simulation step.
+    fn refuse_non_finite_inputs(&mut self) -> Option<Outcome> {
+        let l = self.inst.loads();
+        let bad = [
+            ("T_r", l.t_r),
+            ("M_r", l.m_r),
+            ("y_base", l.y_base),
+            ("theta_base", l.theta_base),
+        ]
+        .into_iter()
+        .find(|(_, v)| !v.is_finite())?;
+        self.mark_discarded();
+        Some(Outcome::Discard(format!(
+            "input {} = {} is not finite: the derivatives and event indicators are not defined",
+            bad.0, bad.1
+        )))
+    }
+
+    /// `SetTime`: the time (s) of the states that follow; must be finite.
+    pub fn set_time(&mut self, t: f64) -> CallResult {
+        if !t.is_finite() {
+            return Err(format!("time = {t} is not finite"));
+        }
+        self.sim_mut()?.set_time(t);
+        Ok(Outcome::Ok)
+    }
+
+    /// `SetContinuousStates`: the importer's states, refused whole (Discard) if one is not
+    /// finite, so that the solver can retry a smaller step.
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> CallResult {
+        let want = exchange::continuous_state_count(self.n);
+        Self::check_count(x.len(), want, "continuous states")?;
+        match self.sim_mut()?.set_continuous_states(x) {
+            Ok(()) => Ok(Outcome::Ok),
+            Err(e @ StateError::NonFinite { .. }) => {
+                Ok(Outcome::Discard(format!("{e}: the states were not taken")))
+            }
+            Err(e) => Err(e.to_string()),
+        }
+    }
+
+    /// `GetContinuousStates`.
+    pub fn get_continuous_states(&mut self, out: &mut [f64]) -> CallResult {
+        let want = exchange::continuous_state_count(self.n);
+        Self::check_count(out.len(), want, "continuous states")?;
+        self.sim()?.continuous_states(out);
+        Ok(Outcome::Ok)
+    }
+
+    /// `GetNominalsOfContinuousStates`: from the parameters as set (before initialisation too).
+    pub fn get_nominals(&mut self, out: &mut [f64]) -> CallResult {
+        let want = exchange::continuous_state_count(self.n);
+        Self::check_count(out.len(), want, "nominals of continuous states")?;
+        exchange::nominals(self.inst.params(), out);
+        Ok(Outcome::Ok)
+    }
+
+    /// `GetDerivatives`: the right-hand side in the held mode, or Discard when an input as set
+    /// or the result is not finite.
+    pub fn get_derivatives(&mut self, out: &mut [f64]) -> CallResult {
+        let want = exchange::continuous_state_count(self.n);
+        Self::check_count(out.len(), want, "derivatives")?;
+        if let Some(refused) = self.refuse_non_finite_inputs() {
+            return Ok(refused);
+        }
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let dim = want + 3;
+        scratch.resize(dim, 0.0);
+        let r = self
+            .sim()
+            .map(|sim| sim.continuous_derivatives(&mut scratch, out));
+        self.scratch = scratch;
+        r?;
+        Ok(Self::finite_or_discard(out, "derivative"))
+    }
+
+    /// `GetEventIndicators`: the guards of the held mode (see
+    /// [`crate::model::chain::Chain::event_indicators`]).
+    pub fn get_event_indicators(&mut self, out: &mut [f64]) -> CallResult {
+        let want = exchange::event_indicator_count(self.n);
+        Self::check_count(out.len(), want, "event indicators")?;
+        if let Some(refused) = self.refuse_non_finite_inputs() {
+            return Ok(refused);
+        }
+        self.sim()?.event_indicators(out);
+        Ok(Self::finite_or_discard(out, "event indicator"))
+    }
+
+    /// OK if every value of `v` is finite, else Discard naming the first that is not.
+    fn finite_or_discard(v: &[f64], what: &str) -> Outcome {
+        match v.iter().position(|x| !x.is_finite()) {
+            None => Outcome::Ok,
+            Some(i) => {
+                Outcome::Discard(format!("{what} {i} = {} is not finite at this state", v[i]))
+            }
+        }
+    }
+
+    /// `NewDiscreteStates`: the mode the laws give at the current state (each piecewise law's
+    /// sign test), and the running maxima raised to it.
+    pub fn new_discrete_states(&mut self) -> CallResult<(Outcome, EventUpdate)> {
+        let sim = self.sim_mut()?;
+        let mode_changed = sim.update_mode();
+        let (outcome, terminate) = Self::left_the_model(sim);
+        Ok((
+            outcome,
+            EventUpdate {
+                mode_changed,
+                terminate,
+            },
+        ))
+    }
+
+    /// OK and go on, or a Warning that the state has left the model (a link or joint beyond
+    /// pi/2) and the importer should terminate.
+    fn left_the_model(sim: &Simulation) -> (Outcome, bool) {
+        match sim.angle_out_of_range() {
+            None => (Outcome::Ok, false),
+            Some(reason) => (
+                Outcome::Warning(format!("{reason}: the simulation should terminate")),
+                true,
+            ),
+        }
+    }
+
+    /// `CompletedIntegratorStep`: the running maxima raised to the accepted state (they are
+    /// sampled at steps and events in Model Exchange); asks to terminate if the state has left
+    /// the model. Never asks for an event: every switch has an indicator.
+    pub fn completed_integrator_step(&mut self) -> CallResult<(Outcome, bool)> {
+        let sim = self.sim_mut()?;
+        sim.completed_integrator_step();
+        Ok(Self::left_the_model(sim))
+    }
+}
