@@ -186,3 +186,74 @@ impl<S: MachineState> Session<S> {
         Ok(Self::left_the_model(sim))
     }
 }
+
+/// What a variable is to the Jacobian of the right-hand side.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// Continuous state `i` (0-based, the exchange order).
+    State(usize),
+    /// The derivative of continuous state `i`.
+    Derivative(usize),
+    /// An input: 0 `T_r`, 1 `M_r`, 2 `y_base`, 3 `theta_base`.
+    Input(usize),
+}
+
+impl<S: MachineState> Session<S> {
+    /// `GetDirectionalDerivative`: `dv_unknown = J dv_known` for unknowns that are state
+    /// derivatives and knowns that are states or inputs (analytic, in the held mode; see
+    /// [`crate::model::jacobian`]). `roles` gives each value reference's role, or why it has
+    /// none.
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[Role],
+        knowns: &[Role],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> CallResult {
+        let m = exchange::continuous_state_count(self.n);
+        let mut dx = vec![0.0; m];
+        let mut du = [0.0f64; 4];
+        for (role, &d) in knowns.iter().zip(dv_known) {
+            if !d.is_finite() {
+                return Err(format!("a seed dvKnown = {d} is not finite"));
+            }
+            match *role {
+                Role::State(i) => dx[i] += d,
+                Role::Input(j) => du[j] += d,
+                Role::Derivative(_) => return Err(
+                    "a known of a directional derivative must be a continuous state or an input"
+                        .into(),
+                ),
+            }
+        }
+        if let Some(refused) = self.refuse_non_finite_inputs() {
+            return Ok(refused);
+        }
+        let du = crate::model::loads::Loads {
+            t_r: du[0],
+            m_r: du[1],
+            y_base: du[2],
+            theta_base: du[3],
+        };
+        let mut scratch = std::mem::take(&mut self.scratch);
+        scratch.resize(2 * (m + 3), 0.0);
+        let mut jv = vec![0.0; m];
+        let r = self
+            .sim()
+            .map(|sim| sim.directional_derivative(&dx, du, &mut scratch, &mut jv));
+        self.scratch = scratch;
+        r?;
+        for (out, role) in dv_unknown.iter_mut().zip(unknowns) {
+            *out = match *role {
+                Role::Derivative(i) => jv[i],
+                _ => {
+                    return Err("an unknown of a directional derivative must be the derivative of a continuous state (outputs are not provided)".into())
+                }
+            };
+        }
+        Ok(Self::finite_or_discard(
+            dv_unknown,
+            "directional derivative",
+        ))
+    }
+}

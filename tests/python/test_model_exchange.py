@@ -1,0 +1,132 @@
+"""FMI 2.0 Model Exchange through FMPy: CVode (SUNDIALS, as FMPy ships it) integrates the real
+zipped FMU with its own error control, and FMPy's event loop finds the cable's switches with
+CVode's root finder on the FMU's event indicators. The reference is the FMU's own Co-Simulation
+with ``locate_events`` (RK4 at 1e-5 s, switches located to a few ulps: 2.3e-11 m from the
+converged solution on the rig, docs/model.md), run through FMPy as well.
+
+Tolerances: CVode at ``relative_tolerance = 1e-11`` keeps its local error below 1e-11 of each
+state's nominal (FMPy passes ``rtol * nominal`` as the absolute tolerance); the global error it
+accumulates over a second of a stiff, damped beam stays well below 1e-7 m, the issue's bound. A
+switch is a root of an indicator that crosses zero with a slope of order 1 m/s (the cable taut
+at 2.2 m/s), so CVode's root finder, converging to a few ulps of time, puts it within 1e-6 s of
+the located core's as long as the trajectories agree to 1e-7 m.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+
+OUT = ["y_tip", "e_d", "v_tip", "v_m"]
+
+
+def me_run(path, stop, start_values, rtol=1e-11, output_interval=1e-3):
+    return simulate_fmu(
+        str(path),
+        fmi_type="ModelExchange",
+        solver="CVode",
+        relative_tolerance=rtol,
+        stop_time=stop,
+        output_interval=output_interval,
+        start_values=start_values,
+        output=OUT,
+        record_events=True,
+    )
+
+
+def cs_run(path, stop, start_values, output_interval=1e-3):
+    return simulate_fmu(
+        str(path),
+        fmi_type="CoSimulation",
+        stop_time=stop,
+        output_interval=output_interval,
+        start_values={**start_values, "locate_events": True},
+        output=OUT,
+    )
+
+
+def on_grid(res, step):
+    """The rows of an ME result at the output grid ``k * step`` (not the extra event rows)."""
+    t = res["time"]
+    k = np.round(t / step)
+    keep = np.isclose(t, k * step, rtol=0, atol=1e-12)
+    # at an event FMPy records the instant twice; keep the first row of each grid time
+    keep &= np.concatenate([[True], np.diff(t) > 0])
+    return res[keep]
+
+
+def event_times(res):
+    """Times FMPy recorded twice: the events it handled."""
+    t = res["time"]
+    return t[1:][np.diff(t) == 0]
+
+
+def cable_switches(res, k_d, c_d):
+    """The located core's cable switches from a fine CS result: roots of the elongation e and,
+    while taut, of the damper force k_d e + c_d de/dt, by linear interpolation (error of order
+    dt² e''/e' ≈ 1e-10 s at dt = 1e-5 s)."""
+    t, e = res["time"], res["e_d"]
+    pull = k_d * e + c_d * (res["v_tip"] - res["v_m"])
+    roots = []
+    for g, taut_only in ((e, False), (pull, True)):
+        s = np.sign(g)
+        for i in np.nonzero(s[:-1] * s[1:] < 0)[0]:
+            if taut_only and min(e[i], e[i + 1]) <= 0:
+                continue
+            roots.append(t[i] - g[i] * (t[i + 1] - t[i]) / (g[i + 1] - g[i]))
+    return np.sort(np.array(roots))
+
+
+def test_the_fmu_offers_model_exchange_beside_co_simulation(fmu_path):
+    md = read_model_description(str(fmu_path), validate=True)
+    assert md.modelExchange.modelIdentifier == "sstruct"
+    assert md.coSimulation.modelIdentifier == "sstruct"
+    assert md.numberOfEventIndicators == 6 + 2
+    states = [d.variable.name for d in md.derivatives]
+    assert len(states) == 2 * 7 + 6
+    assert md.modelExchange.providesDirectionalDerivative
+
+
+def test_cvode_on_the_paper_rig_matches_the_located_core(fmu_path):
+    start = {"impactor": True}
+    me = me_run(fmu_path, 1.0, start)
+    cs = cs_run(fmu_path, 1.0, start)
+    grid = on_grid(me, 1e-3)
+    assert len(grid) == len(cs)
+    err = np.max(np.abs(grid["y_tip"] - cs["y_tip"]))
+    print(f"rig, 1 s: max |y_tip(ME, CVode) - y_tip(CS, located)| = {err:.3e} m")
+    assert err <= 1e-7
+    # every cable switch where the located core has one, within 1e-6 s
+    fine = cs_run(fmu_path, 1.0, start, output_interval=1e-5)
+    md = read_model_description(str(fmu_path))
+    p = {v.name: float(v.start) for v in md.modelVariables if v.start is not None and v.type == "Real"}
+    want = cable_switches(fine, p["k_d"], p["c_d"])
+    got = event_times(me)
+    print(f"switches: ME {got}, located core {want}")
+    assert len(want) >= 3 and len(got) == len(want)
+    assert np.max(np.abs(got - want)) <= 1e-6
+
+
+@pytest.mark.parametrize("links", [2, 50])
+def test_cvode_matches_the_located_core_at_other_sizes(build_fmu, links):
+    path = build_fmu(links)
+    start = {"impactor": True}
+    me = me_run(path, 0.3, start)
+    cs = cs_run(path, 0.3, start)
+    err = np.max(np.abs(on_grid(me, 1e-3)["y_tip"] - cs["y_tip"]))
+    print(f"N = {links}, 0.3 s: max |y_tip difference| = {err:.3e} m")
+    assert err <= 1e-7
+    assert len(event_times(me)) >= 1
+
+
+def test_cvode_on_a_long_beam(build_fmu):
+    # N = 600 (1 206 states): no gravity (the default 60 m beam would sag past the model),
+    # a 10 mN tip load for 2 ms
+    path = build_fmu(600)
+    start = {"g": 0.0, "T_r": 0.01}
+    me = me_run(path, 2e-3, start, output_interval=1e-4)
+    cs = cs_run(path, 2e-3, start, output_interval=1e-4)
+    err = np.max(np.abs(on_grid(me, 1e-4)["y_tip"] - cs["y_tip"]))
+    print(f"N = 600, 2 ms: max |y_tip difference| = {err:.3e} m")
+    assert err <= 1e-7
