@@ -3,7 +3,7 @@
 //! instantiation token (a hash of the description, as [`crate::description::guid`]).
 //!
 //! One description serves every `N`: arrays carry `<Dimension valueReference>` of the structural
-//! parameters `N` and `N_joints`, start values are those of the default `N` = 6, so the document
+//! parameters `N`, `N_joints` and `N_nodes`, start values are those of the default `N` = 6, so the document
 //! (≈ 30 kB) and the token cost the same whatever `N` the user configures. Units, display units
 //! and declared types are those of the FMI 2.0 description; `ModelStructure` lists every output
 //! with the same dependencies as FMI 2.0 (value references instead of indices) and the same
@@ -66,20 +66,16 @@ pub fn start_attribute(v: &Variable3) -> Option<String> {
     }
     let n = DEFAULT_LINKS;
     let Some(f) = v.family() else {
-        return Some((n - 1).to_string()); // N_joints
+        return v.structural_value(n).map(|x| x.to_string()); // N_joints, N_nodes
     };
     if f.var == Var::N {
         return Some(n.to_string());
     }
     let table = Table::new(n);
     let defaults = Params::defaults(n);
-    let values: Vec<String> = (1..=v.count(n))
-        .map(|i| {
-            let index = if f.shape == crate::variables::Shape::Scalar {
-                0
-            } else {
-                i
-            };
+    let values: Vec<String> = (0..v.count(n))
+        .map(|e| {
+            let index = e + f.shape.first_index();
             let var = crate::variables::Variable {
                 family: f,
                 index,
@@ -96,12 +92,15 @@ pub fn start_attribute(v: &Variable3) -> Option<String> {
     Some(values.join(" "))
 }
 
-/// Whether `v` is an `InitialUnknown` (the FMI 2.0 rule: an output with initial calculated, or
-/// a calculated parameter).
+/// Whether `v` is an `InitialUnknown` (the FMI 2.0 rule for Co-Simulation: an output with
+/// initial calculated, or a calculated parameter; the FMI 3.0 description declares no
+/// continuous states yet, so its local states and derivatives are not).
 pub fn is_initial_unknown(v: &Variable3) -> bool {
     !v.is_structural()
-        && v.family()
-            .is_some_and(crate::description::is_initial_unknown)
+        && v.family().is_some_and(|f| {
+            f.causality != crate::variables::Causality::Local
+                && crate::description::is_initial_unknown(f)
+        })
 }
 
 fn write_description<W: Write>(token: Option<&str>, out: W) -> io::Result<W> {
@@ -221,6 +220,10 @@ fn write_variables<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
                     v3::Kind3::NJoints => (
                         Some("1".to_string()),
                         Some((MAX_FMI3_LINKS - 1).to_string()),
+                    ),
+                    v3::Kind3::NNodes => (
+                        Some("3".to_string()),
+                        Some((MAX_FMI3_LINKS + 1).to_string()),
                     ),
                     _ => (None, None),
                 };

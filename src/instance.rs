@@ -18,7 +18,8 @@ use crate::model::outputs::Outputs;
 use crate::model::params::{rule_of, ParamError, Params};
 use crate::model::statics::{self, YieldLoad};
 use crate::variables::{
-    param_mut, param_value, Causality, LookupError, Place, Table, Var, VarType, Variable,
+    derivative_index, param_mut, param_value, state_index, Causality, LookupError, Place, Table,
+    Var, VarType, Variable,
 };
 use std::cell::RefCell;
 use std::fmt;
@@ -101,6 +102,8 @@ struct Cache {
     /// The initial state for the parameters as set, before `initialize`.
     provisional: Option<Simulation>,
     outputs: Option<Outputs>,
+    /// The derivatives of the continuous states at the inputs as set (Model Exchange order).
+    derivatives: Option<Vec<f64>>,
     /// The outputs at the last good inputs, when they differ from the inputs as set.
     good_outputs: Option<Outputs>,
     h_stable: Option<f64>,
@@ -241,6 +244,7 @@ impl Instance {
     fn invalidate(&mut self) {
         let c = self.cache.get_mut();
         c.outputs = None;
+        c.derivatives = None;
         c.good_outputs = None;
         if self.sim.is_some() {
             c.provisional = None;
@@ -278,8 +282,61 @@ impl Instance {
             Var::MR => self.loads.m_r,
             Var::YBase => self.loads.y_base,
             Var::ThetaBase => self.loads.theta_base,
+            Var::P | Var::V => {
+                let s = state_index(v, self.table.links()).expect("p and v are states");
+                self.with_simulation(|sim| sim.state()[s])?
+            }
+            var if crate::variables::derivative_of(var).is_some() => {
+                self.derivative(v, self.loads)?
+            }
             _ => return self.with_outputs(|o| output(o, v.family.var, i)),
         })
+    }
+
+    /// `f` of the running simulation, or before initialisation of the provisional initial state
+    /// (computed on demand and cached) under the inputs as set.
+    fn with_simulation<R>(&self, f: impl FnOnce(&Simulation) -> R) -> Result<R, AccessError> {
+        if let Some(sim) = &self.sim {
+            return Ok(f(sim));
+        }
+        let mut cache = self.cache.borrow_mut();
+        if cache.provisional.is_none() {
+            let sim = Simulation::new(self.params.clone(), self.loads, self.t_start)
+                .map_err(AccessError::Init)?;
+            cache.provisional = Some(sim);
+        }
+        let sim = cache.provisional.as_mut().expect("just set");
+        sim.set_loads(self.loads);
+        Ok(f(sim))
+    }
+
+    /// The state derivative variable `v` under `loads`: from the cache for the inputs as set
+    /// (computed once per state and inputs), from a copy of the simulation otherwise (the last
+    /// good inputs after a failure).
+    fn derivative(&self, v: &Variable, loads: Loads) -> Result<f64, AccessError> {
+        let s = derivative_index(v, self.table.links()).expect("a derivative variable");
+        let eval = |sim: &Simulation| {
+            let m = sim.continuous_state_count();
+            let mut scratch = vec![0.0; sim.state().len()];
+            let mut out = vec![0.0; m];
+            sim.continuous_derivatives(&mut scratch, &mut out);
+            out
+        };
+        if loads != self.loads {
+            let d = self.with_simulation(|sim| {
+                let mut sim = sim.clone();
+                sim.set_loads(loads);
+                eval(&sim)[s]
+            })?;
+            return Ok(d);
+        }
+        if let Some(d) = &self.cache.borrow().derivatives {
+            return Ok(d[s]);
+        }
+        let d = self.with_simulation(eval)?;
+        let x = d[s];
+        self.cache.borrow_mut().derivatives = Some(d);
+        Ok(x)
     }
 
     /// Reads variable `v` at the last good state (see the module doc): as [`Instance::get_var`]
@@ -297,6 +354,9 @@ impl Instance {
                 Var::ThetaBase => self.good_loads.theta_base,
                 var if var_is_output(var) => {
                     self.with_good_outputs(|o| output(o, var, v.element()))?
+                }
+                var if crate::variables::derivative_of(var).is_some() => {
+                    self.derivative(v, self.good_loads)?
                 }
                 _ => self.get_var(v)?,
             }
@@ -350,20 +410,7 @@ impl Instance {
         if let Some(o) = &self.cache.borrow().outputs {
             return Ok(f(o));
         }
-        let outputs = match &self.sim {
-            Some(sim) => sim.outputs(),
-            None => {
-                let mut cache = self.cache.borrow_mut();
-                if cache.provisional.is_none() {
-                    let sim = Simulation::new(self.params.clone(), self.loads, self.t_start)
-                        .map_err(AccessError::Init)?;
-                    cache.provisional = Some(sim);
-                }
-                let sim = cache.provisional.as_mut().expect("just set");
-                sim.set_loads(self.loads);
-                sim.outputs()
-            }
-        };
+        let outputs = self.with_simulation(Simulation::outputs)?;
         let r = f(&outputs);
         self.cache.borrow_mut().outputs = Some(outputs);
         Ok(r)
@@ -424,6 +471,11 @@ impl Instance {
             }
             Causality::Output => return Err(not_settable("is an output")),
             Causality::Independent => return Err(not_settable("is the independent variable")),
+            Causality::Local => {
+                return Err(not_settable(
+                    "is a local variable (a continuous state or its derivative)",
+                ))
+            }
         }
         if self.sim.is_some() {
             return Err(not_settable(

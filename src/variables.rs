@@ -36,6 +36,9 @@ pub enum Causality {
     Input,
     /// Computed by the FMU.
     Output,
+    /// Internal to the FMU, readable only (FMI 2.0 `local`): the continuous states of Model
+    /// Exchange and their derivatives.
+    Local,
 }
 
 /// FMI 2.0 variability.
@@ -67,6 +70,8 @@ pub enum Shape {
     PerLink,
     /// One per joint, `[1]` … `[N − 1]`.
     PerJoint,
+    /// One per node, `[0]` … `[N]` (node 0 is the clamped end, node N the tip).
+    PerNode,
 }
 
 impl Shape {
@@ -76,6 +81,15 @@ impl Shape {
             Shape::Scalar => 1,
             Shape::PerLink => n,
             Shape::PerJoint => n - 1,
+            Shape::PerNode => n + 1,
+        }
+    }
+
+    /// Index of the first variable: 0 for scalars and nodes, 1 for links and joints.
+    pub fn first_index(self) -> usize {
+        match self {
+            Shape::Scalar | Shape::PerNode => 0,
+            Shape::PerLink | Shape::PerJoint => 1,
         }
     }
 }
@@ -115,13 +129,15 @@ pub enum Unit {
     NewtonMetreSecondPerRadian,
     /// Energy, J.
     Joule,
+    /// Power, W.
+    Watt,
     /// Dimensionless ratio, 1.
     One,
 }
 
 impl Unit {
     /// Every unit, in the order of `UnitDefinitions`.
-    pub const ALL: [Unit; 17] = [
+    pub const ALL: [Unit; 18] = [
         Unit::Second,
         Unit::Metre,
         Unit::MetrePerSecond,
@@ -138,6 +154,7 @@ impl Unit {
         Unit::NewtonSecondPerMetre,
         Unit::NewtonMetreSecondPerRadian,
         Unit::Joule,
+        Unit::Watt,
         Unit::One,
     ];
 
@@ -160,6 +177,7 @@ impl Unit {
             Unit::NewtonSecondPerMetre => "N.s/m",
             Unit::NewtonMetreSecondPerRadian => "N.m.s/rad",
             Unit::Joule => "J",
+            Unit::Watt => "W",
             Unit::One => "1",
         }
     }
@@ -182,6 +200,7 @@ impl Unit {
             Unit::NewtonMetrePerRadian => (1, 2, -2, -1),
             Unit::NewtonSecondPerMetre => (1, 0, -1, 0),
             Unit::NewtonMetreSecondPerRadian => (1, 2, -1, -1),
+            Unit::Watt => (1, 2, -3, 0),
             Unit::One => (0, 0, 0, 0),
         }
     }
@@ -216,6 +235,7 @@ impl Unit {
             Unit::NewtonSecondPerMetre => ("TranslationalDamping", "TranslationalDampingConstant"),
             Unit::NewtonMetreSecondPerRadian => ("RotationalDamping", "RotationalDampingConstant"),
             Unit::Joule => ("Energy", "Energy"),
+            Unit::Watt => ("Power", "Power"),
             Unit::One => ("Ratio", "Ratio"),
         }
     }
@@ -299,6 +319,16 @@ pub enum Var {
     FCMax,
     ThetaMax,
     AlphaMax,
+    P,
+    V,
+    DerP,
+    DerV,
+    DerYM,
+    DerVM,
+    DerEDiss,
+    DerWExt,
+    DerYH,
+    DerVHNow,
 }
 
 /// One family of variables: everything the model description says about them.
@@ -306,7 +336,8 @@ pub enum Var {
 pub struct Family {
     /// Which quantity.
     pub var: Var,
-    /// Base name; indexed families are named `name[i]`.
+    /// Base name; indexed families are named `name[i]`, and a derivative `der(x)` of an
+    /// indexed family `der(x[i])`.
     pub name: &'static str,
     /// Scalar, per link or per joint.
     pub shape: Shape,
@@ -323,9 +354,10 @@ pub struct Family {
     /// Description; `{i}` stands for the index of an indexed variable. States every sign
     /// convention that applies.
     pub description: &'static str,
-    /// Direct feedthrough: the inputs whose values set at a communication point this output
-    /// depends on directly, not only through the state (ModelStructure `dependencies`); empty
-    /// for a function of the state alone.
+    /// Direct feedthrough: the inputs whose values set at a communication point this output (or
+    /// state derivative) depends on directly, not only through the state (ModelStructure
+    /// `dependencies`, with the states of [`state_dependencies`]); empty for a function of the
+    /// state alone.
     pub feedthrough: &'static [Var],
 }
 
@@ -524,6 +556,29 @@ pub static FAMILIES: &[Family] = &[
     // ---- issue 12 (appended, so every earlier value reference stays as it was) ----
     family!(LocateEvents, "locate_events", Scalar, Boolean, Parameter, Fixed, EX, None,
         "Locate the switches of the piecewise laws (the impactor cable: slack/taut at e_d = 0, force clipped at k_d e_d + c_d der(e_d) = 0; the body region's contact at y_tip = y_H; the end stops at |alpha| = alpha_stop) inside the RK4 substeps to near machine precision and integrate each smooth piece on its own: fourth order through the switches instead of first (true), or the paper's plain RK4 across them (false)"),
+    // ---- issue 16: Model Exchange (appended, so every earlier value reference stays as it
+    // was). The continuous states in the order of fmi2GetContinuousStates: p[0..N], v[0..N],
+    // then the outputs y_m, v_m, E_diss, W_ext, y_H, v_H_now (an output may be a state) ----
+    family!(P, "p", PerNode, Real, Local, Continuous, CALC, Some(Unit::Metre),
+        "Height of node {i} (node 0 the clamped end y_l, node N the tip y_tip), +y up; a continuous state"),
+    family!(V, "v", PerNode, Real, Local, Continuous, CALC, Some(Unit::MetrePerSecond),
+        "Vertical velocity of node {i} (node 0 the clamped end, node N the tip), +y up; a continuous state"),
+    family!(DerP, "der(p)", PerNode, Real, Local, Continuous, CALC, Some(Unit::MetrePerSecond),
+        "Derivative of the height of node {i}, der(p[{i}]) = v[{i}]"),
+    family!(DerV, "der(v)", PerNode, Real, Local, Continuous, CALC, Some(Unit::MetrePerSecond2),
+        "Vertical acceleration of node {i} under the current inputs (the inverse mass matrix couples every node)", feedthrough(TR, MR, YBase, ThetaBase)),
+    family!(DerYM, "der(y_m)", Scalar, Real, Local, Continuous, CALC, Some(Unit::MetrePerSecond),
+        "Derivative of the drop mass's height, v_m"),
+    family!(DerVM, "der(v_m)", Scalar, Real, Local, Continuous, CALC, Some(Unit::MetrePerSecond2),
+        "Acceleration of the drop mass (gravity and the cable force; 0 without the impactor)"),
+    family!(DerEDiss, "der(E_diss)", Scalar, Real, Local, Continuous, CALC, Some(Unit::Watt),
+        "Power dissipated by the joint and cable damping"),
+    family!(DerWExt, "der(W_ext)", Scalar, Real, Local, Continuous, CALC, Some(Unit::Watt),
+        "Power of the inputs T_r and M_r on the beam", feedthrough(TR, MR)),
+    family!(DerYH, "der(y_H)", Scalar, Real, Local, Continuous, CALC, Some(Unit::MetrePerSecond),
+        "Derivative of the body region's height, v_H_now"),
+    family!(DerVHNow, "der(v_H_now)", Scalar, Real, Local, Continuous, CALC, Some(Unit::MetrePerSecond2),
+        "Acceleration of the body region, -F_c/m_H (0 without contact)"),
     // ---- calculated parameters ----
 ];
 
@@ -532,18 +587,22 @@ pub static FAMILIES: &[Family] = &[
 pub struct Variable {
     /// Its family.
     pub family: &'static Family,
-    /// 1-based index for indexed families, 0 for scalars.
+    /// Index of an indexed variable (1-based per link and joint, 0-based per node), 0 for
+    /// scalars.
     pub index: usize,
     /// Value reference.
     pub vr: u32,
 }
 
 impl Variable {
-    /// Full name, e.g. `M0[2]` or `T_r`.
+    /// Full name, e.g. `M0[2]`, `T_r`, `p[0]` or `der(p[3])` (FMI's convention: the index
+    /// inside the `der(…)`).
     pub fn name(&self) -> String {
-        match self.family.shape {
-            Shape::Scalar => self.family.name.to_string(),
-            _ => format!("{}[{}]", self.family.name, self.index),
+        let f = self.family;
+        match (f.shape, derivative_base(f.name)) {
+            (Shape::Scalar, _) => f.name.to_string(),
+            (_, Some(base)) => format!("der({base}[{}])", self.index),
+            (_, None) => format!("{}[{}]", f.name, self.index),
         }
     }
     /// Description with the index filled in.
@@ -554,7 +613,7 @@ impl Variable {
     }
     /// The 0-based element index into the family's vector (0 for scalars).
     pub fn element(&self) -> usize {
-        self.index.saturating_sub(1)
+        self.index.saturating_sub(self.family.shape.first_index())
     }
 }
 
@@ -630,19 +689,21 @@ impl Table {
         // the last family whose offset is ≤ vr
         let f = self.offsets.partition_point(|&o| o <= vr) - 1;
         let family = &FAMILIES[f];
-        let index = match family.shape {
-            Shape::Scalar => 0,
-            _ => (vr - self.offsets[f]) as usize + 1,
-        };
+        let index = (vr - self.offsets[f]) as usize + family.shape.first_index();
         Ok(Variable { family, index, vr })
     }
 
-    /// The variable named `name` (e.g. `M0[2]`, `T_r`).
+    /// The variable named `name` (e.g. `M0[2]`, `T_r`, `p[0]`, `der(v[3])`).
     pub fn by_name(&self, name: &str) -> Result<Variable, LookupError> {
         let unknown = || LookupError::UnknownName(name.to_string());
-        let (base, index) = match name.find('[') {
+        // `der(x[i])` is element i of the family `der(x)`
+        let (der, plain) = match name.strip_prefix("der(").and_then(|r| r.strip_suffix(')')) {
+            Some(inner) => (true, inner),
+            None => (false, name),
+        };
+        let (base, index) = match plain.find('[') {
             Some(open) => {
-                let inner = name[open + 1..].strip_suffix(']').ok_or_else(unknown)?;
+                let inner = plain[open + 1..].strip_suffix(']').ok_or_else(unknown)?;
                 // structured naming: a plain unsigned integer, no sign, no leading zeros
                 if inner.is_empty()
                     || !inner.bytes().all(|b| b.is_ascii_digit())
@@ -651,20 +712,23 @@ impl Table {
                     return Err(unknown());
                 }
                 let i: usize = inner.parse().map_err(|_| unknown())?;
-                (&name[..open], i)
+                (&plain[..open], Some(i))
             }
-            None => (name, 0),
+            None => (plain, None),
         };
         let f = FAMILIES
             .iter()
-            .position(|fam| fam.name == base)
+            .position(|fam| match derivative_base(fam.name) {
+                Some(b) => der && b == base,
+                None => !der && fam.name == base,
+            })
             .ok_or_else(unknown)?;
         let family = &FAMILIES[f];
-        let count = family.shape.count(self.n);
-        let offset = match (family.shape, index) {
-            (Shape::Scalar, 0) => 0,
-            (Shape::Scalar, _) => return Err(unknown()),
-            (_, i) if i >= 1 && i <= count => (i - 1) as u32,
+        let (first, count) = (family.shape.first_index(), family.shape.count(self.n));
+        let (offset, index) = match (family.shape, index) {
+            (Shape::Scalar, None) => (0, 0),
+            (Shape::Scalar, Some(_)) | (_, None) => return Err(unknown()),
+            (_, Some(i)) if i >= first && i < first + count => ((i - first) as u32, i),
             _ => return Err(unknown()),
         };
         Ok(Variable {
@@ -674,19 +738,148 @@ impl Table {
         })
     }
 
-    /// The first value reference of family `var`.
+    /// The value reference of variable `index` of family `var` (its index as in
+    /// [`Variable::index`]: 1-based per link and joint, 0-based per node; ignored for scalars).
     pub fn vr_of(&self, var: Var, index: usize) -> u32 {
         let f = FAMILIES
             .iter()
             .position(|fam| fam.var == var)
             .expect("every Var has a family");
-        self.offsets[f] + index.saturating_sub(1) as u32
+        let shape = FAMILIES[f].shape;
+        let offset = match shape {
+            Shape::Scalar => 0,
+            _ => index.saturating_sub(shape.first_index()) as u32,
+        };
+        self.offsets[f] + offset
+    }
+
+    /// The variable of continuous state `s` (0-based, in the order of
+    /// `fmi2GetContinuousStates`, [`crate::model::layout::Layout`]).
+    pub fn state_variable(&self, s: usize) -> Variable {
+        let nodes = self.n + 1;
+        let (var, index) = match s {
+            _ if s < nodes => (Var::P, s),
+            _ if s < 2 * nodes => (Var::V, s - nodes),
+            _ => (SCALAR_STATES[s - 2 * nodes], 0),
+        };
+        self.by_vr(self.vr_of(var, index))
+            .expect("a state is in the table")
     }
 
     /// Every variable, in value-reference order (the order of `ModelVariables`).
     pub fn iter(&self) -> impl Iterator<Item = Variable> + '_ {
         (0..self.len).map(|vr| self.by_vr(vr).expect("vr in range"))
     }
+}
+
+/// The state families after the node heights and velocities, in the state order.
+const SCALAR_STATES: [Var; 6] = [Var::YM, Var::VM, Var::EDiss, Var::WExt, Var::YH, Var::VHNow];
+
+/// `x` for a family named `der(x)`, `None` for any other name.
+pub fn derivative_base(name: &str) -> Option<&str> {
+    name.strip_prefix("der(")?.strip_suffix(')')
+}
+
+/// The state family whose derivative family `var` is (`DerP` → `P`), `None` for any other.
+pub fn derivative_of(var: Var) -> Option<Var> {
+    Some(match var {
+        Var::DerP => Var::P,
+        Var::DerV => Var::V,
+        Var::DerYM => Var::YM,
+        Var::DerVM => Var::VM,
+        Var::DerEDiss => Var::EDiss,
+        Var::DerWExt => Var::WExt,
+        Var::DerYH => Var::YH,
+        Var::DerVHNow => Var::VHNow,
+        _ => return None,
+    })
+}
+
+/// The continuous state (0-based, in the order of `fmi2GetContinuousStates`) that variable `v`
+/// is, if it is one: `p[k]` is `k`, `v[k]` is `N + 1 + k`, then `y_m` … `v_H_now`.
+pub fn state_index(v: &Variable, n: usize) -> Option<usize> {
+    let nodes = n + 1;
+    match v.family.var {
+        Var::P => Some(v.index),
+        Var::V => Some(nodes + v.index),
+        var => SCALAR_STATES
+            .iter()
+            .position(|&s| s == var)
+            .map(|i| 2 * nodes + i),
+    }
+}
+
+/// The continuous state (0-based, in the order of `fmi2GetContinuousStates`) whose derivative
+/// variable `v` is (`der(p[k])` → `k`, `der(y_m)` → `2 (N + 1)`), if it is a derivative.
+pub fn derivative_index(v: &Variable, n: usize) -> Option<usize> {
+    let nodes = n + 1;
+    match derivative_of(v.family.var)? {
+        Var::P => Some(v.index),
+        Var::V => Some(nodes + v.index),
+        var => SCALAR_STATES
+            .iter()
+            .position(|&s| s == var)
+            .map(|i| 2 * nodes + i),
+    }
+}
+
+/// The continuous states (0-based, ascending, in the order of `fmi2GetContinuousStates`) that
+/// output or state derivative `v` depends on at one instant, for `n` links: the state part of
+/// its ModelStructure `dependencies` (the input part is [`Family::feedthrough`]). Read off the
+/// formulas of [`crate::model::outputs::Outputs::compute`], `Chain::energies_at` and the
+/// right-hand side; the running maxima are not continuous states, so outputs of them alone
+/// depend on none. Empty for any other variable.
+pub fn state_dependencies(v: &Variable, n: usize) -> Vec<usize> {
+    let nodes = n + 1;
+    let (p, vel) = (|k: usize| k, |k: usize| nodes + k);
+    let [y_m, v_m, e_diss, w_ext, y_h, v_h] = [0, 1, 2, 3, 4, 5].map(|i| 2 * nodes + i);
+    let all_p = || (0..nodes).map(p);
+    let all_v = || (0..nodes).map(vel);
+    let k = v.index;
+    let mut s: Vec<usize> = match v.family.var {
+        Var::YL => vec![p(0)],
+        // link k between nodes k-1 and k
+        Var::Theta | Var::Y => vec![p(k - 1), p(k)],
+        // joint i between links i and i+1
+        Var::Alpha | Var::MJoint => vec![p(k - 1), p(k), p(k + 1)],
+        // y_l plus the sines of links 1..=k
+        Var::YExact => (0..=k).map(p).collect(),
+        Var::YTip => vec![p(n)],
+        Var::VTip => vec![vel(n)],
+        Var::ThetaTip => vec![p(n - 1), p(n)],
+        Var::OmegaTip => vec![vel(n - 1), vel(n)],
+        Var::FD => vec![p(n), vel(n), y_m, v_m],
+        Var::ECable | Var::EImpactor => vec![p(n), y_m],
+        Var::YM => vec![y_m],
+        Var::VM | Var::DerYM => vec![v_m],
+        Var::EDiss => vec![e_diss],
+        Var::WExt => vec![w_ext],
+        Var::YH => vec![y_h],
+        Var::VHNow | Var::DerYH => vec![v_h],
+        Var::EpsN | Var::EpsRel | Var::EJoint | Var::EGrav => all_p().collect(),
+        Var::EKin => all_v().chain([v_m, v_h]).collect(),
+        Var::EPot => all_p().chain([y_m, y_h]).collect(),
+        Var::EGround | Var::MBase => vec![p(0), p(1)],
+        Var::FBase => vec![p(0)],
+        Var::FC => vec![p(n), y_h],
+        Var::EContact => vec![p(n), y_h, v_h],
+        Var::EBalance => all_p()
+            .chain(all_v())
+            .chain([y_m, v_m, e_diss, w_ext, y_h, v_h])
+            .collect(),
+        // the inverse mass matrix is dense: every acceleration sees every node, the cable and
+        // the contact
+        Var::ATip | Var::DerV => all_p().chain(all_v()).chain([y_m, v_m, y_h]).collect(),
+        Var::DerP => vec![vel(k)],
+        Var::DerVM => vec![p(n), vel(n), y_m, v_m],
+        Var::DerEDiss => all_v().chain([p(n), y_m, v_m]).collect(),
+        Var::DerWExt => vec![vel(n - 1), vel(n)],
+        Var::DerVHNow => vec![p(n), y_h],
+        _ => Vec::new(),
+    };
+    s.sort_unstable();
+    s.dedup();
+    s
 }
 
 /// Where a parameter is stored in [`Params`]: a real field or a Boolean flag.
@@ -804,6 +997,56 @@ mod tests {
         }
         assert!(t.by_vr(t.len() as u32).is_err());
         assert_eq!(t.by_name("theta[6]").unwrap().family.var, Var::Theta);
+    }
+
+    #[test]
+    fn nodes_count_from_zero_and_derivatives_follow_fmi_naming() {
+        let t = Table::new(6);
+        let p0 = t.by_name("p[0]").unwrap();
+        assert_eq!((p0.family.var, p0.index, p0.element()), (Var::P, 0, 0));
+        assert_eq!(t.by_name("p[6]").unwrap().element(), 6);
+        let d = t.by_name("der(v[3])").unwrap();
+        assert_eq!(
+            (d.family.var, d.index, d.name()),
+            (Var::DerV, 3, "der(v[3])".into())
+        );
+        assert_eq!(t.by_name("der(W_ext)").unwrap().family.var, Var::DerWExt);
+        for bad in [
+            "p[7]",
+            "p[01]",
+            "p",
+            "der(p)[3]",
+            "der(p)",
+            "der(p[7])",
+            "der(M0[1])",
+            "der(T_r)",
+            "der(p[3]",
+            "der(W_ext[0])",
+            "v[-1]",
+        ] {
+            assert!(t.by_name(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn states_and_derivatives_are_in_the_exchange_order() {
+        for n in [2, 6] {
+            let t = Table::new(n);
+            let m = crate::integrate::exchange::continuous_state_count(n);
+            let ders: Vec<Variable> = t
+                .iter()
+                .filter(|v| derivative_of(v.family.var).is_some())
+                .collect();
+            assert_eq!(ders.len(), m);
+            for (s, d) in ders.iter().enumerate() {
+                let state = t.state_variable(s);
+                assert_eq!(state_index(&state, n), Some(s), "{}", state.name());
+                assert_eq!(derivative_index(d, n), Some(s), "{}", d.name());
+                assert_eq!(derivative_of(d.family.var), Some(state.family.var));
+                assert_eq!(d.name(), format!("der({})", state.name()));
+            }
+            assert_eq!(t.state_variable(m - 1).name(), "v_H_now");
+        }
     }
 
     #[test]

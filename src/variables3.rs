@@ -12,7 +12,9 @@
 //!   `UInt64` structural parameter or constant);
 //! - `N_joints` = `N − 1`, the length of the per-joint arrays, is a second `UInt64` structural
 //!   parameter with value reference [`N_JOINTS_VR`] that follows `N` (*forced*: a `<Dimension>`
-//!   names a variable, not an expression such as `N − 1`);
+//!   names a variable, not an expression such as `N − 1`); likewise `N_nodes` = `N + 1`, the
+//!   length of the per-node arrays (the Model Exchange states `p`, `v` and their derivatives),
+//!   with value reference [`N_NODES_VR`];
 //! - variability: as in the table, except that a non-Real `continuous` family is `discrete`
 //!   (*forced*: only floats may be continuous in FMI 3.0);
 //! - `N` (an output constant in FMI 2.0, where a constant parameter is illegal) is a
@@ -24,6 +26,9 @@ use crate::variables::{Causality, Family, Initial, Shape, Var, VarType, Variabil
 /// Value reference of `N_joints`, outside the family indices (the table has far fewer than
 /// 1000 families; a test checks it).
 pub const N_JOINTS_VR: u32 = 1000;
+
+/// Value reference of `N_nodes`, outside the family indices like [`N_JOINTS_VR`].
+pub const N_NODES_VR: u32 = 1001;
 
 /// Largest `N` an FMI 3.0 instance may be configured with: the model's own bound
 /// ([`MAX_LINKS`], also the C API's). The FMI 3.0 description does not grow with `N`, so only
@@ -68,9 +73,11 @@ pub enum Kind3 {
     Family(&'static Family),
     /// `N_joints = N − 1`.
     NJoints,
+    /// `N_nodes = N + 1`.
+    NNodes,
 }
 
-/// One FMI 3.0 variable: a family of the table, or `N_joints`.
+/// One FMI 3.0 variable: a family of the table, `N_joints` or `N_nodes`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Variable3 {
     /// Value reference.
@@ -80,19 +87,30 @@ pub struct Variable3 {
 }
 
 impl Variable3 {
-    /// Its family, if it is one (every variable but `N_joints`).
+    /// Its family, if it is one (every variable but `N_joints`, `N_nodes`).
     pub fn family(&self) -> Option<&'static Family> {
         match self.kind {
             Kind3::Family(f) => Some(f),
-            Kind3::NJoints => None,
+            Kind3::NJoints | Kind3::NNodes => None,
         }
     }
 
-    /// Whether it is a structural parameter (`N`, `N_joints`).
+    /// Whether it is a structural parameter (`N`, `N_joints`, `N_nodes`).
     pub fn is_structural(&self) -> bool {
         match self.kind {
             Kind3::Family(f) => f.var == Var::N,
-            Kind3::NJoints => true,
+            Kind3::NJoints | Kind3::NNodes => true,
+        }
+    }
+
+    /// The value of a structural parameter for `n` links (`N`, `N − 1`, `N + 1`), `None` for
+    /// any other variable.
+    pub fn structural_value(&self, n: usize) -> Option<usize> {
+        match self.kind {
+            Kind3::Family(f) if f.var == Var::N => Some(n),
+            Kind3::Family(_) => None,
+            Kind3::NJoints => Some(n - 1),
+            Kind3::NNodes => Some(n + 1),
         }
     }
 
@@ -109,6 +127,7 @@ impl Variable3 {
         match self.kind {
             Kind3::Family(f) => f.name,
             Kind3::NJoints => "N_joints",
+            Kind3::NNodes => "N_nodes",
         }
     }
 
@@ -123,6 +142,10 @@ impl Variable3 {
             Kind3::Family(f) => f.description.replace("{i}", "i"),
             Kind3::NJoints => "Number of joints N - 1, the length of the per-joint arrays; \
                                follows N (setting it to anything but N - 1 is an error)"
+                .to_string(),
+            Kind3::NNodes => "Number of nodes N + 1, the length of the per-node arrays (the \
+                              continuous states p, v and their derivatives); follows N (setting \
+                              it to anything but N + 1 is an error)"
                 .to_string(),
         }
     }
@@ -149,6 +172,7 @@ impl Variable3 {
             Some(Causality::Parameter) => "parameter",
             Some(Causality::CalculatedParameter) => "calculatedParameter",
             Some(Causality::Input) => "input",
+            Some(Causality::Local) => "local",
             _ => "output",
         }
     }
@@ -183,11 +207,11 @@ impl Variable3 {
         self.is_structural() || self.family().is_some_and(Family::has_start)
     }
 
-    /// Its shape: scalar, or an array of `N` or `N − 1`.
+    /// Its shape: scalar, or an array of `N`, `N − 1` or `N + 1`.
     pub fn shape(&self) -> Shape {
         match self.kind {
             Kind3::Family(f) => f.shape,
-            Kind3::NJoints => Shape::Scalar,
+            Kind3::NJoints | Kind3::NNodes => Shape::Scalar,
         }
     }
 
@@ -202,6 +226,7 @@ impl Variable3 {
             Shape::Scalar => None,
             Shape::PerLink => Some(vr_of(Var::N)),
             Shape::PerJoint => Some(N_JOINTS_VR),
+            Shape::PerNode => Some(N_NODES_VR),
         }
     }
 
@@ -224,9 +249,9 @@ pub fn vr_of(var: Var) -> u32 {
 }
 
 /// Every FMI 3.0 variable, in `ModelVariables` order: the families in table order, `N_joints`
-/// right after `N`.
+/// and `N_nodes` right after `N`.
 pub fn all() -> Vec<Variable3> {
-    let mut out = Vec::with_capacity(FAMILIES.len() + 1);
+    let mut out = Vec::with_capacity(FAMILIES.len() + 2);
     for (i, f) in FAMILIES.iter().enumerate() {
         out.push(Variable3 {
             vr: i as u32,
@@ -236,6 +261,10 @@ pub fn all() -> Vec<Variable3> {
             out.push(Variable3 {
                 vr: N_JOINTS_VR,
                 kind: Kind3::NJoints,
+            });
+            out.push(Variable3 {
+                vr: N_NODES_VR,
+                kind: Kind3::NNodes,
             });
         }
     }
@@ -248,6 +277,12 @@ pub fn by_vr(vr: u32) -> Option<Variable3> {
         return Some(Variable3 {
             vr,
             kind: Kind3::NJoints,
+        });
+    }
+    if vr == N_NODES_VR {
+        return Some(Variable3 {
+            vr,
+            kind: Kind3::NNodes,
         });
     }
     FAMILIES.get(vr as usize).map(|f| Variable3 {
@@ -292,7 +327,7 @@ mod tests {
     fn value_references_are_unique_and_found_again() {
         assert!(FAMILIES.len() < N_JOINTS_VR as usize);
         let vars = all();
-        assert_eq!(vars.len(), FAMILIES.len() + 1);
+        assert_eq!(vars.len(), FAMILIES.len() + 2);
         let mut seen = std::collections::HashSet::new();
         for v in &vars {
             assert!(seen.insert(v.vr));
@@ -311,6 +346,9 @@ mod tests {
         let theta = by_vr(vr_of(Var::Theta)).unwrap();
         assert_eq!(theta.dimension(), Some(1));
         assert_eq!(theta.element_indices(3), 1..=3);
+        let p = by_vr(vr_of(Var::DerP)).unwrap();
+        assert_eq!((p.count(6), p.dimension()), (7, Some(N_NODES_VR)));
+        assert_eq!(p.element_indices(6), 1..=7);
         let n = by_vr(1).unwrap();
         assert_eq!(
             (n.ty(), n.causality()),

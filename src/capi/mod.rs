@@ -482,6 +482,7 @@ pub unsafe extern "C" fn sstruct_variable_causality(
                 Causality::Input => c"input",
                 Causality::Output => c"output",
                 Causality::Independent => c"independent",
+                Causality::Local => c"local",
             }
             .as_ptr())
         })
@@ -655,10 +656,10 @@ fn family(base: &str) -> Result<&'static Family, Fail> {
     })
 }
 
-/// The variables of `family`, element 1 first.
+/// The variables of `family`, its first element first.
 fn members(inst: &Instance, family: &'static Family) -> Result<Vec<Variable>, Fail> {
     let table = inst.table();
-    let first = table.vr_of(family.var, 1);
+    let first = table.vr_of(family.var, family.shape.first_index());
     (0..family.shape.count(table.links()) as u32)
         .map(|k| {
             table

@@ -446,5 +446,6 @@ fn kind_of(f: &Family) -> &'static str {
         (Causality::Output, _) => "an output",
         (Causality::Independent, _) => "the independent variable",
         (Causality::Input, _) => "an input",
+        (Causality::Local, _) => "a local variable (a continuous state or its derivative)",
     }
 }

@@ -163,13 +163,14 @@ impl Component3 {
             Shape::Scalar => "1 value (scalar)".to_string(),
             Shape::PerLink => format!("{c} elements (N = {})", self.core.n),
             Shape::PerJoint => format!("{c} elements (N - 1 with N = {})", self.core.n),
+            Shape::PerNode => format!("{c} elements (N + 1 with N = {})", self.core.n),
         }
     }
 
     /// The table variable behind element `e` (0-based) of family variable `v`.
     fn element(&self, v: &Variable3, e: usize) -> Variable {
         let f = v.family().expect("only families have table variables");
-        let index = if f.shape == Shape::Scalar { 0 } else { e + 1 };
+        let index = e + f.shape.first_index();
         Variable {
             family: f,
             index,
@@ -192,10 +193,7 @@ impl Component3 {
         let n = self.core.n;
         for (v, at) in &layout {
             if v.is_structural() {
-                let x = match v.kind {
-                    Kind3::NJoints => n - 1,
-                    _ => n,
-                };
+                let x = v.structural_value(n).expect("a structural parameter");
                 out(*at, x as f64);
                 continue;
             }
@@ -235,7 +233,9 @@ impl Component3 {
             _ => false,
         };
         let hint = match self.core.state {
-            State::ConfigurationMode => " (only the structural parameters N, N_joints can)",
+            State::ConfigurationMode => {
+                " (only the structural parameters N, N_joints, N_nodes can)"
+            }
             State::StepMode => " (only inputs can)",
             _ => " (only inputs and parameters with initial=\"exact\" can)",
         };
@@ -272,17 +272,23 @@ impl Component3 {
     }
 
     /// Sets `N` (rebuilding the beam with the defaults for the new `N` when it changes) or
-    /// checks `N_joints = N − 1`.
+    /// checks `N_joints = N − 1`, `N_nodes = N + 1`.
     fn set_structural(&mut self, v: &Variable3, x: f64) -> CallResult<()> {
         // the value came from a uint64_t; f64 holds every value up to 2^53 exactly, and any
         // larger one is out of bounds anyway
         match v.kind {
-            Kind3::NJoints => {
-                let n = self.core.n;
-                if x != (n - 1) as f64 {
+            Kind3::NJoints | Kind3::NNodes => {
+                let (n, name) = (self.core.n, v.name());
+                let want = v.structural_value(n).expect("a structural parameter");
+                if x != want as f64 {
+                    let rule = if v.kind == Kind3::NJoints {
+                        "N - 1"
+                    } else {
+                        "N + 1"
+                    };
                     return Err(format!(
-                        "N_joints = {x} is refused: it is N - 1 = {} and follows N (set N instead)",
-                        n - 1
+                        "{name} = {x} is refused: it is {rule} = {want} and follows N (set N \
+                         instead)"
                     ));
                 }
                 Ok(())
