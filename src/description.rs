@@ -9,9 +9,13 @@
 //! feedthrough (and so `ModelStructure`). The output is deterministic: no date, no host name, no
 //! hash-map order, so the same `N` always gives the same bytes and the same GUID.
 
+use crate::integrate::exchange::event_indicator_count;
 use crate::log_categories::{Category, FmiVersion};
 use crate::model::params::Params;
-use crate::variables::{Causality, Family, Initial, Table, Unit, VarType, Variability, Variable};
+use crate::variables::{
+    derivative_index, derivative_of, state_dependencies, Causality, Family, Initial, Table, Unit,
+    Var, VarType, Variability, Variable,
+};
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use std::collections::BTreeSet;
@@ -279,11 +283,24 @@ pub fn start_attribute(v: &Variable, defaults: &Params) -> Option<String> {
     })
 }
 
-/// Whether `v` is an `InitialUnknown` by FMPy's and fmi-rs' rule: an output with initial
-/// approx or calculated, or a calculated parameter (no states are exposed, so no derivatives).
+/// Whether `v` is an `InitialUnknown` by FMPy's and fmi-rs' rule for an FMU that supports
+/// Model Exchange (FMI 2.0 §2.2.8): an output with initial approx or calculated, a calculated
+/// parameter, or a continuous state or state derivative with initial calculated (the states
+/// `p`, `v` and every `der(…)`; the other six states are outputs already).
 pub fn is_initial_unknown(f: &Family) -> bool {
-    (f.causality == Causality::Output && f.initial == Some(Initial::Calculated))
+    let calculated = f.initial == Some(Initial::Calculated);
+    (f.causality == Causality::Output && calculated)
         || f.causality == Causality::CalculatedParameter
+        || (is_state_or_derivative(f.var) && calculated)
+}
+
+/// Whether family `var` is a continuous state or the derivative of one.
+fn is_state_or_derivative(var: Var) -> bool {
+    derivative_of(var).is_some()
+        || crate::variables::FAMILIES
+            .iter()
+            .filter_map(|f| derivative_of(f.var))
+            .any(|s| s == var)
 }
 
 /// The units used by the table's Real variables, in [`Unit::ALL`] order.
@@ -336,8 +353,12 @@ fn write_description<W: Write>(n: usize, guid: Option<&str>, out: W) -> io::Resu
         .with_attribute(("license", env!("CARGO_PKG_LICENSE")))
         .with_attribute(("generationTool", tool.as_str()))
         .with_attribute(("variableNamingConvention", "structured"))
-        .with_attribute(("numberOfEventIndicators", "0"))
+        .with_attribute((
+            "numberOfEventIndicators",
+            event_indicator_count(n).to_string().as_str(),
+        ))
         .write_inner_content(|w| {
+            write_model_exchange(w)?;
             write_cosimulation(w)?;
             write_units(w, &table)?;
             write_types(w, &table)?;
@@ -349,6 +370,25 @@ fn write_description<W: Write>(n: usize, guid: Option<&str>, out: W) -> io::Resu
     let mut out = w.into_inner();
     out.write_all(b"\n")?;
     Ok(out)
+}
+
+fn write_model_exchange<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
+    // the same binary as Co-Simulation: the same FMU-state and memory flags; the Jacobian of
+    // the right-hand side is there (Simulation::directional_derivative); the running maxima
+    // are raised in fmi2CompletedIntegratorStep, so it is needed
+    w.create_element("ModelExchange")
+        .with_attributes([
+            ("modelIdentifier", MODEL_IDENTIFIER),
+            ("needsExecutionTool", "false"),
+            ("completedIntegratorStepNotNeeded", "false"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canNotUseMemoryManagementFunctions", "true"),
+            ("canGetAndSetFMUstate", "true"),
+            ("canSerializeFMUstate", "true"),
+            ("providesDirectionalDerivative", "true"),
+        ])
+        .write_empty()?;
+    Ok(())
 }
 
 fn write_cosimulation<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
@@ -483,12 +523,18 @@ fn write_variables<W: Write>(
                     sv = sv.with_attribute(("initial", initial_name(initial)));
                 }
                 let start = start_attribute(&v, defaults);
+                // a state derivative names its state's 1-based ModelVariables index
+                let derivative = derivative_index(&v, table.links())
+                    .map(|s| (table.state_variable(s).vr + 1).to_string());
                 sv.write_inner_content(|w| {
                     let mut el = w.create_element(type_name(f.ty));
                     if let Some(u) = f.unit {
                         el = el
                             .with_attribute(("declaredType", u.declared_type().0))
                             .with_attribute(("unit", u.name()));
+                    }
+                    if let Some(d) = &derivative {
+                        el = el.with_attribute(("derivative", d.as_str()));
                     }
                     if let Some(s) = &start {
                         el = el.with_attribute(("start", s.as_str()));
@@ -502,47 +548,77 @@ fn write_variables<W: Write>(
     Ok(())
 }
 
+/// The ModelStructure `dependencies` of output or state derivative `v`, as 1-based
+/// ModelVariables indices in ascending order: the continuous states it is computed from
+/// ([`state_dependencies`]; Model Exchange's knowns are the states and the inputs) and the
+/// inputs of its direct feedthrough. `""` = a function of neither (a constant, a running
+/// maximum, which is not a continuous state).
+pub fn dependencies(table: &Table, v: &Variable) -> Vec<usize> {
+    let n = table.links();
+    let mut deps: Vec<usize> = state_dependencies(v, n)
+        .into_iter()
+        .map(|s| table.state_variable(s).vr as usize + 1)
+        .chain(
+            v.family
+                .feedthrough
+                .iter()
+                .map(|&input| table.vr_of(input, 0) as usize + 1),
+        )
+        .collect();
+    deps.sort_unstable();
+    deps.dedup();
+    deps
+}
+
+/// `<Unknown index dependencies>` for variable `v` (1-based index `vr + 1`).
+fn write_unknown<W: Write>(w: &mut Writer<W>, table: &Table, v: &Variable) -> io::Result<()> {
+    let index = (v.vr + 1).to_string();
+    let mut deps = String::new();
+    for d in dependencies(table, v) {
+        if !deps.is_empty() {
+            deps.push(' ');
+        }
+        deps.push_str(&d.to_string());
+    }
+    w.create_element("Unknown")
+        .with_attribute(("index", index.as_str()))
+        .with_attribute(("dependencies", deps.as_str()))
+        .write_empty()?;
+    Ok(())
+}
+
 fn write_structure<W: Write>(w: &mut Writer<W>, table: &Table) -> io::Result<()> {
-    // 1-based positions in ModelVariables, which lists table.iter() in order
-    let indexed: Vec<(usize, &'static Family)> = table
+    // ModelVariables lists table.iter() in value-reference order: index = vr + 1
+    let n = table.links();
+    let outputs: Vec<Variable> = table
         .iter()
-        .enumerate()
-        .map(|(i, v)| (i + 1, v.family))
+        .filter(|v| v.family.causality == Causality::Output)
         .collect();
-    // the ModelVariables index of each input, to list an output's direct dependencies
-    let index_of_input = |var: crate::variables::Var| {
-        indexed
-            .iter()
-            .find(|(_, f)| f.causality == Causality::Input && f.var == var)
-            .map(|&(i, _)| i)
-            .expect("a feedthrough names an input of the table")
-    };
-    let outputs: Vec<(usize, &Family)> = indexed
+    // in the order of the continuous states (fmi2GetContinuousStates)
+    let mut derivatives: Vec<(usize, Variable)> = table
         .iter()
-        .filter(|(_, f)| f.causality == Causality::Output)
-        .map(|&(i, f)| (i, f))
+        .filter_map(|v| derivative_index(&v, n).map(|s| (s, v)))
         .collect();
-    let initial: Vec<usize> = indexed
+    derivatives.sort_by_key(|(s, _)| *s);
+    let initial: Vec<usize> = table
         .iter()
-        .filter(|(_, f)| is_initial_unknown(f))
-        .map(|&(i, _)| i)
+        .filter(|v| is_initial_unknown(v.family))
+        .map(|v| v.vr as usize + 1)
         .collect();
     w.create_element("ModelStructure")
         .write_inner_content(|w| {
             if !outputs.is_empty() {
                 w.create_element("Outputs").write_inner_content(|w| {
-                    for (i, f) in &outputs {
-                        let index = i.to_string();
-                        // "" = no direct dependency on any input: a function of the state only
-                        let mut deps: Vec<usize> =
-                            f.feedthrough.iter().map(|&v| index_of_input(v)).collect();
-                        deps.sort_unstable();
-                        let deps: Vec<String> = deps.iter().map(|d| d.to_string()).collect();
-                        let deps = deps.join(" ");
-                        w.create_element("Unknown")
-                            .with_attribute(("index", index.as_str()))
-                            .with_attribute(("dependencies", deps.as_str()))
-                            .write_empty()?;
+                    for v in &outputs {
+                        write_unknown(w, table, v)?;
+                    }
+                    Ok(())
+                })?;
+            }
+            if !derivatives.is_empty() {
+                w.create_element("Derivatives").write_inner_content(|w| {
+                    for (_, v) in &derivatives {
+                        write_unknown(w, table, v)?;
                     }
                     Ok(())
                 })?;
