@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="sstruct" guid="{8d7cede8-91f9-867c-1d94-90e2608c6349}" description="Preloaded 6-link compliant S-structure for cobots (paper Section 3.1, Eq. 1-15): 6 rigid links in series, 5 preloaded joints (joint 1 at the grounded left end), small-angle planar bending dynamics integrated with fixed-step RK4. Inputs: tip force T_r (positive pushes the tip down) and tip torque M_r (positive turns the last link clockwise); the robot&apos;s motion y_base, theta_base moving the clamp. Optional: a human body region hitting the tip (ISO/TS 15066 Annex A, parameter contact), joint end stops (alpha_stop). y up, angles counter-clockwise positive, SI units." author="sstruct developers" version="0.1.0" copyright="Copyright (c) the sstruct developers" license="MIT" generationTool="sstruct-fmu 0.1.0 (quick-xml)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="sstruct" guid="{5f03944d-abb6-f84e-fcaf-b2df742da748}" description="Preloaded 6-link compliant S-structure for cobots (paper Section 3.1, Eq. 1-15): 6 rigid links in series, 5 preloaded joints (joint 1 at the grounded left end), small-angle planar bending dynamics integrated with fixed-step RK4. Inputs: tip force T_r (positive pushes the tip down) and tip torque M_r (positive turns the last link clockwise); the robot&apos;s motion y_base, theta_base moving the clamp. Optional: a human body region hitting the tip (ISO/TS 15066 Annex A, parameter contact), joint end stops (alpha_stop). y up, angles counter-clockwise positive, SI units." author="sstruct developers" version="0.1.0" copyright="Copyright (c) the sstruct developers" license="MIT" generationTool="sstruct-fmu 0.1.0 (quick-xml)" variableNamingConvention="structured" numberOfEventIndicators="8">
+  <ModelExchange modelIdentifier="sstruct" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="sstruct" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -53,6 +54,9 @@
     <Unit name="J">
       <BaseUnit kg="1" m="2" s="-2"/>
     </Unit>
+    <Unit name="W">
+      <BaseUnit kg="1" m="2" s="-3"/>
+    </Unit>
     <Unit name="1">
       <BaseUnit/>
     </Unit>
@@ -105,6 +109,9 @@
     </SimpleType>
     <SimpleType name="Energy">
       <Real quantity="Energy" unit="J"/>
+    </SimpleType>
+    <SimpleType name="Power">
+      <Real quantity="Power" unit="W"/>
     </SimpleType>
     <SimpleType name="Ratio">
       <Real quantity="Ratio" unit="1"/>
@@ -493,70 +500,194 @@
     <ScalarVariable name="locate_events" valueReference="124" description="Locate the switches of the piecewise laws (the impactor cable: slack/taut at e_d = 0, force clipped at k_d e_d + c_d der(e_d) = 0; the body region&apos;s contact at y_tip = y_H; the end stops at |alpha| = alpha_stop) inside the RK4 substeps to near machine precision and integrate each smooth piece on its own: fourth order through the switches instead of first (true), or the paper&apos;s plain RK4 across them (false)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
+    <ScalarVariable name="p[0]" valueReference="125" description="Height of node 0 (node 0 the clamped end y_l, node N the tip y_tip), +y up; a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="p[1]" valueReference="126" description="Height of node 1 (node 0 the clamped end y_l, node N the tip y_tip), +y up; a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="p[2]" valueReference="127" description="Height of node 2 (node 0 the clamped end y_l, node N the tip y_tip), +y up; a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="p[3]" valueReference="128" description="Height of node 3 (node 0 the clamped end y_l, node N the tip y_tip), +y up; a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="p[4]" valueReference="129" description="Height of node 4 (node 0 the clamped end y_l, node N the tip y_tip), +y up; a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="p[5]" valueReference="130" description="Height of node 5 (node 0 the clamped end y_l, node N the tip y_tip), +y up; a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="p[6]" valueReference="131" description="Height of node 6 (node 0 the clamped end y_l, node N the tip y_tip), +y up; a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="v[0]" valueReference="132" description="Vertical velocity of node 0 (node 0 the clamped end, node N the tip), +y up; a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="v[1]" valueReference="133" description="Vertical velocity of node 1 (node 0 the clamped end, node N the tip), +y up; a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="v[2]" valueReference="134" description="Vertical velocity of node 2 (node 0 the clamped end, node N the tip), +y up; a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="v[3]" valueReference="135" description="Vertical velocity of node 3 (node 0 the clamped end, node N the tip), +y up; a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="v[4]" valueReference="136" description="Vertical velocity of node 4 (node 0 the clamped end, node N the tip), +y up; a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="v[5]" valueReference="137" description="Vertical velocity of node 5 (node 0 the clamped end, node N the tip), +y up; a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="v[6]" valueReference="138" description="Vertical velocity of node 6 (node 0 the clamped end, node N the tip), +y up; a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(p[0])" valueReference="139" description="Derivative of the height of node 0, der(p[0]) = v[0]" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s" derivative="126"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(p[1])" valueReference="140" description="Derivative of the height of node 1, der(p[1]) = v[1]" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s" derivative="127"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(p[2])" valueReference="141" description="Derivative of the height of node 2, der(p[2]) = v[2]" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s" derivative="128"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(p[3])" valueReference="142" description="Derivative of the height of node 3, der(p[3]) = v[3]" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s" derivative="129"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(p[4])" valueReference="143" description="Derivative of the height of node 4, der(p[4]) = v[4]" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s" derivative="130"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(p[5])" valueReference="144" description="Derivative of the height of node 5, der(p[5]) = v[5]" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s" derivative="131"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(p[6])" valueReference="145" description="Derivative of the height of node 6, der(p[6]) = v[6]" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s" derivative="132"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(v[0])" valueReference="146" description="Vertical acceleration of node 0 under the current inputs (the inverse mass matrix couples every node)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="m/s2" derivative="133"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(v[1])" valueReference="147" description="Vertical acceleration of node 1 under the current inputs (the inverse mass matrix couples every node)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="m/s2" derivative="134"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(v[2])" valueReference="148" description="Vertical acceleration of node 2 under the current inputs (the inverse mass matrix couples every node)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="m/s2" derivative="135"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(v[3])" valueReference="149" description="Vertical acceleration of node 3 under the current inputs (the inverse mass matrix couples every node)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="m/s2" derivative="136"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(v[4])" valueReference="150" description="Vertical acceleration of node 4 under the current inputs (the inverse mass matrix couples every node)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="m/s2" derivative="137"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(v[5])" valueReference="151" description="Vertical acceleration of node 5 under the current inputs (the inverse mass matrix couples every node)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="m/s2" derivative="138"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(v[6])" valueReference="152" description="Vertical acceleration of node 6 under the current inputs (the inverse mass matrix couples every node)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="m/s2" derivative="139"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y_m)" valueReference="153" description="Derivative of the drop mass&apos;s height, v_m" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s" derivative="89"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(v_m)" valueReference="154" description="Acceleration of the drop mass (gravity and the cable force; 0 without the impactor)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="m/s2" derivative="90"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(E_diss)" valueReference="155" description="Power dissipated by the joint and cable damping" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Power" unit="W" derivative="95"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(W_ext)" valueReference="156" description="Power of the inputs T_r and M_r on the beam" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Power" unit="W" derivative="96"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y_H)" valueReference="157" description="Derivative of the body region&apos;s height, v_H_now" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s" derivative="118"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(v_H_now)" valueReference="158" description="Acceleration of the body region, -F_c/m_H (0 without contact)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="m/s2" derivative="119"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
       <Unknown index="2" dependencies=""/>
-      <Unknown index="53" dependencies=""/>
-      <Unknown index="54" dependencies=""/>
-      <Unknown index="55" dependencies=""/>
-      <Unknown index="56" dependencies=""/>
-      <Unknown index="57" dependencies=""/>
-      <Unknown index="58" dependencies=""/>
-      <Unknown index="59" dependencies=""/>
-      <Unknown index="60" dependencies=""/>
-      <Unknown index="61" dependencies=""/>
-      <Unknown index="62" dependencies=""/>
-      <Unknown index="63" dependencies=""/>
-      <Unknown index="64" dependencies=""/>
-      <Unknown index="65" dependencies=""/>
-      <Unknown index="66" dependencies=""/>
-      <Unknown index="67" dependencies=""/>
-      <Unknown index="68" dependencies=""/>
-      <Unknown index="69" dependencies=""/>
-      <Unknown index="70" dependencies=""/>
-      <Unknown index="71" dependencies=""/>
-      <Unknown index="72" dependencies=""/>
-      <Unknown index="73" dependencies=""/>
-      <Unknown index="74" dependencies=""/>
-      <Unknown index="75" dependencies=""/>
-      <Unknown index="76" dependencies=""/>
-      <Unknown index="77" dependencies=""/>
-      <Unknown index="78" dependencies=""/>
-      <Unknown index="79" dependencies=""/>
-      <Unknown index="80" dependencies=""/>
-      <Unknown index="81" dependencies=""/>
-      <Unknown index="82" dependencies=""/>
-      <Unknown index="83" dependencies=""/>
-      <Unknown index="84" dependencies="51 52 102 103"/>
-      <Unknown index="85" dependencies=""/>
-      <Unknown index="86" dependencies=""/>
-      <Unknown index="87" dependencies=""/>
-      <Unknown index="88" dependencies=""/>
-      <Unknown index="89" dependencies=""/>
-      <Unknown index="90" dependencies=""/>
-      <Unknown index="91" dependencies=""/>
-      <Unknown index="92" dependencies=""/>
-      <Unknown index="93" dependencies=""/>
-      <Unknown index="94" dependencies="102 103"/>
-      <Unknown index="95" dependencies=""/>
-      <Unknown index="96" dependencies=""/>
-      <Unknown index="97" dependencies=""/>
-      <Unknown index="98" dependencies="102 103"/>
-      <Unknown index="99" dependencies=""/>
-      <Unknown index="100" dependencies=""/>
-      <Unknown index="101" dependencies="102 103"/>
-      <Unknown index="115" dependencies="102"/>
-      <Unknown index="116" dependencies="103"/>
-      <Unknown index="117" dependencies=""/>
-      <Unknown index="118" dependencies=""/>
-      <Unknown index="119" dependencies=""/>
-      <Unknown index="120" dependencies=""/>
+      <Unknown index="53" dependencies="126"/>
+      <Unknown index="54" dependencies="126 127"/>
+      <Unknown index="55" dependencies="127 128"/>
+      <Unknown index="56" dependencies="128 129"/>
+      <Unknown index="57" dependencies="129 130"/>
+      <Unknown index="58" dependencies="130 131"/>
+      <Unknown index="59" dependencies="131 132"/>
+      <Unknown index="60" dependencies="126 127 128"/>
+      <Unknown index="61" dependencies="127 128 129"/>
+      <Unknown index="62" dependencies="128 129 130"/>
+      <Unknown index="63" dependencies="129 130 131"/>
+      <Unknown index="64" dependencies="130 131 132"/>
+      <Unknown index="65" dependencies="126 127"/>
+      <Unknown index="66" dependencies="127 128"/>
+      <Unknown index="67" dependencies="128 129"/>
+      <Unknown index="68" dependencies="129 130"/>
+      <Unknown index="69" dependencies="130 131"/>
+      <Unknown index="70" dependencies="131 132"/>
+      <Unknown index="71" dependencies="126 127"/>
+      <Unknown index="72" dependencies="126 127 128"/>
+      <Unknown index="73" dependencies="126 127 128 129"/>
+      <Unknown index="74" dependencies="126 127 128 129 130"/>
+      <Unknown index="75" dependencies="126 127 128 129 130 131"/>
+      <Unknown index="76" dependencies="126 127 128 129 130 131 132"/>
+      <Unknown index="77" dependencies="126 127 128"/>
+      <Unknown index="78" dependencies="127 128 129"/>
+      <Unknown index="79" dependencies="128 129 130"/>
+      <Unknown index="80" dependencies="129 130 131"/>
+      <Unknown index="81" dependencies="130 131 132"/>
+      <Unknown index="82" dependencies="132"/>
+      <Unknown index="83" dependencies="139"/>
+      <Unknown index="84" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="85" dependencies="131 132"/>
+      <Unknown index="86" dependencies="138 139"/>
+      <Unknown index="87" dependencies="89 90 132 139"/>
+      <Unknown index="88" dependencies="89 132"/>
+      <Unknown index="89" dependencies="89"/>
+      <Unknown index="90" dependencies="90"/>
+      <Unknown index="91" dependencies="126 127 128 129 130 131 132"/>
+      <Unknown index="92" dependencies="126 127 128 129 130 131 132"/>
+      <Unknown index="93" dependencies="90 119 133 134 135 136 137 138 139"/>
+      <Unknown index="94" dependencies="89 102 103 118 126 127 128 129 130 131 132"/>
+      <Unknown index="95" dependencies="95"/>
+      <Unknown index="96" dependencies="96"/>
+      <Unknown index="97" dependencies="126 127 128 129 130 131 132"/>
+      <Unknown index="98" dependencies="102 103 126 127"/>
+      <Unknown index="99" dependencies="126 127 128 129 130 131 132"/>
+      <Unknown index="100" dependencies="89 132"/>
+      <Unknown index="101" dependencies="89 90 95 96 102 103 118 119 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="115" dependencies="102 126"/>
+      <Unknown index="116" dependencies="103 126 127"/>
+      <Unknown index="117" dependencies="118 132"/>
+      <Unknown index="118" dependencies="118"/>
+      <Unknown index="119" dependencies="119"/>
+      <Unknown index="120" dependencies="118 119 132"/>
       <Unknown index="121" dependencies=""/>
       <Unknown index="122" dependencies=""/>
       <Unknown index="123" dependencies=""/>
       <Unknown index="124" dependencies=""/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="140" dependencies="133"/>
+      <Unknown index="141" dependencies="134"/>
+      <Unknown index="142" dependencies="135"/>
+      <Unknown index="143" dependencies="136"/>
+      <Unknown index="144" dependencies="137"/>
+      <Unknown index="145" dependencies="138"/>
+      <Unknown index="146" dependencies="139"/>
+      <Unknown index="147" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="148" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="149" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="150" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="151" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="152" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="153" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="154" dependencies="90"/>
+      <Unknown index="155" dependencies="89 90 132 139"/>
+      <Unknown index="156" dependencies="89 90 132 133 134 135 136 137 138 139"/>
+      <Unknown index="157" dependencies="51 52 138 139"/>
+      <Unknown index="158" dependencies="119"/>
+      <Unknown index="159" dependencies="118 132"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="40"/>
       <Unknown index="41"/>
@@ -627,6 +758,40 @@
       <Unknown index="121"/>
       <Unknown index="122"/>
       <Unknown index="123"/>
+      <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
+      <Unknown index="129"/>
+      <Unknown index="130"/>
+      <Unknown index="131"/>
+      <Unknown index="132"/>
+      <Unknown index="133"/>
+      <Unknown index="134"/>
+      <Unknown index="135"/>
+      <Unknown index="136"/>
+      <Unknown index="137"/>
+      <Unknown index="138"/>
+      <Unknown index="139"/>
+      <Unknown index="140"/>
+      <Unknown index="141"/>
+      <Unknown index="142"/>
+      <Unknown index="143"/>
+      <Unknown index="144"/>
+      <Unknown index="145"/>
+      <Unknown index="146"/>
+      <Unknown index="147"/>
+      <Unknown index="148"/>
+      <Unknown index="149"/>
+      <Unknown index="150"/>
+      <Unknown index="151"/>
+      <Unknown index="152"/>
+      <Unknown index="153"/>
+      <Unknown index="154"/>
+      <Unknown index="155"/>
+      <Unknown index="156"/>
+      <Unknown index="157"/>
+      <Unknown index="158"/>
+      <Unknown index="159"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

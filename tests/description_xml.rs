@@ -38,7 +38,11 @@ fn root_attributes_and_element_order_follow_the_xsd() {
         assert_eq!(root.attr("fmiVersion"), Some("2.0"));
         assert_eq!(root.attr("modelName"), Some("sstruct"));
         assert_eq!(root.attr("variableNamingConvention"), Some("structured"));
-        assert_eq!(root.attr("numberOfEventIndicators"), Some("0"));
+        let indicators = (n + 2).to_string();
+        assert_eq!(
+            root.attr("numberOfEventIndicators"),
+            Some(indicators.as_str())
+        );
         assert_eq!(root.attr("guid"), Some(guid(n).as_str()));
         assert!(root.attr("generationDateAndTime").is_none());
         let positions: Vec<usize> = root
@@ -52,7 +56,21 @@ fn root_attributes_and_element_order_follow_the_xsd() {
             })
             .collect();
         assert!(positions.windows(2).all(|w| w[0] < w[1]), "{positions:?}");
-        assert!(root.child("ModelExchange").is_none(), "CS only");
+        let me = root
+            .child("ModelExchange")
+            .expect("Model Exchange beside CS");
+        for (k, v) in [
+            ("modelIdentifier", "sstruct"),
+            ("needsExecutionTool", "false"),
+            ("completedIntegratorStepNotNeeded", "false"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canNotUseMemoryManagementFunctions", "true"),
+            ("canGetAndSetFMUstate", "true"),
+            ("canSerializeFMUstate", "true"),
+            ("providesDirectionalDerivative", "true"),
+        ] {
+            assert_eq!(me.attr(k), Some(v), "ModelExchange {k}");
+        }
         let cs = root.child("CoSimulation").unwrap();
         for (k, v) in [
             ("modelIdentifier", "sstruct"),
@@ -76,7 +94,7 @@ fn root_attributes_and_element_order_follow_the_xsd() {
         );
         // no empty containers (pain point 6)
         for c in &root.children {
-            if !["CoSimulation", "DefaultExperiment"].contains(&c.name.as_str()) {
+            if !["ModelExchange", "CoSimulation", "DefaultExperiment"].contains(&c.name.as_str()) {
                 assert!(!c.children.is_empty(), "empty <{}>", c.name);
             }
             for g in &c.children {
@@ -88,9 +106,17 @@ fn root_attributes_and_element_order_follow_the_xsd() {
     }
 }
 
-/// `structured` naming: identifier `[a-zA-Z_][a-zA-Z0-9_]*` with an optional `[unsigned]`
-/// (the subset of the FMI 2.0 grammar our names use; FMPy's Lark grammar is the full check).
+/// `structured` naming: identifier `[a-zA-Z_][a-zA-Z0-9_]*` with an optional `[unsigned]`, or
+/// `der(` such a name `)` (the subset of the FMI 2.0 grammar our names use; FMPy's Lark
+/// grammar is the full check).
 fn structured_legal(name: &str) -> bool {
+    let name = match name.strip_prefix("der(") {
+        Some(rest) => match rest.strip_suffix(')') {
+            Some(inner) => inner,
+            None => return false,
+        },
+        None => name,
+    };
     let (base, index) = match name.find('[') {
         Some(i) => match name[i + 1..].strip_suffix(']') {
             Some(idx) => (&name[..i], Some(idx)),
@@ -129,6 +155,7 @@ fn every_table_variable_is_listed_once_in_value_reference_order() {
         assert!(
             structured_legal("theta[12]") && !structured_legal("1x") && !structured_legal("a[]")
         );
+        assert!(structured_legal("der(p[0])") && !structured_legal("der(p)[0]"));
     }
 }
 
@@ -153,6 +180,7 @@ fn causality_variability_initial_and_start_values_are_legal() {
         ("output", "continuous", Some("exact")),
         ("output", "continuous", Some("approx")),
         ("local", "constant", Some("exact")),
+        ("local", "continuous", Some("calculated")),
         ("independent", "continuous", None),
     ]
     .into_iter()
@@ -314,13 +342,10 @@ fn model_structure_points_at_the_right_variables_with_real_dependencies() {
             1 + vars
                 .iter()
                 .position(|sv| sv.attr("name") == Some(name))
-                .unwrap()
+                .unwrap_or_else(|| panic!("no variable {name}"))
         };
+        let name_at = |i: usize| vars[i - 1].attr("name").unwrap();
         let ms = root.child("ModelStructure").unwrap();
-        assert!(
-            ms.child("Derivatives").is_none(),
-            "CS without exposed states"
-        );
         let unknowns = |tag| -> Vec<(usize, Option<String>)> {
             ms.child(tag)
                 .unwrap()
@@ -332,6 +357,56 @@ fn model_structure_points_at_the_right_variables_with_real_dependencies() {
                     )
                 })
                 .collect()
+        };
+        // the continuous states, in the order of fmi2GetContinuousStates, are what the
+        // `derivative` attributes point at, in the order of the Derivatives list
+        let states: Vec<String> = (0..=n)
+            .map(|k| format!("p[{k}]"))
+            .chain((0..=n).map(|k| format!("v[{k}]")))
+            .chain(
+                ["y_m", "v_m", "E_diss", "W_ext", "y_H", "v_H_now"]
+                    .iter()
+                    .map(|s| s.to_string()),
+            )
+            .collect();
+        let derivatives = unknowns("Derivatives");
+        assert_eq!(derivatives.len(), states.len());
+        for ((i, _), state) in derivatives.iter().zip(&states) {
+            assert_eq!(name_at(*i), format!("der({state})"));
+            let real = &vars[i - 1].children[0];
+            let d: usize = real.attr("derivative").unwrap().parse().unwrap();
+            assert_eq!(name_at(d), state, "der attribute of {}", name_at(*i));
+        }
+        let with_derivative = vars
+            .iter()
+            .filter(|sv| sv.children[0].attr("derivative").is_some())
+            .count();
+        assert_eq!(with_derivative, states.len());
+        let is_state = |d: usize| states.iter().any(|s| s == name_at(d));
+        // dependencies: ascending, each a state or an input; (inputs, states) by name
+        let split = |deps: &Option<String>, who: &str| -> (Vec<String>, Vec<String>) {
+            let deps = deps
+                .as_deref()
+                .unwrap_or_else(|| panic!("{who} states its dependencies"));
+            let idx: Vec<usize> = deps
+                .split_whitespace()
+                .map(|d| d.parse().unwrap())
+                .collect();
+            assert!(idx.windows(2).all(|w| w[0] < w[1]), "{who}: {deps}");
+            let (mut inputs, mut st) = (vec![], vec![]);
+            for d in idx {
+                if vars[d - 1].attr("causality") == Some("input") {
+                    inputs.push(name_at(d).to_string());
+                } else {
+                    assert!(
+                        is_state(d),
+                        "{who} depends on {}, neither input nor state",
+                        name_at(d)
+                    );
+                    st.push(name_at(d).to_string());
+                }
+            }
+            (inputs, st)
         };
         let outputs = unknowns("Outputs");
         // exactly the outputs, in ModelVariables order, each index at an output
@@ -345,43 +420,94 @@ fn model_structure_points_at_the_right_variables_with_real_dependencies() {
         // the outputs with direct feedthrough, and of which inputs (names in ascending index
         // order): the tip acceleration of every load and of the base (through M⁻¹), the
         // reactions of their own anchor input, the energies holding the ground springs of both
+        let all4 = vec!["T_r", "M_r", "y_base", "theta_base"];
         let base = ["y_base", "theta_base"];
-        let expected_deps = |name: &str| -> Vec<&str> {
+        let expected_inputs = |name: &str| -> Vec<&str> {
             match name {
-                "a_tip" => vec!["T_r", "M_r", "y_base", "theta_base"],
+                "a_tip" => all4.clone(),
                 "F_base" => vec!["y_base"],
                 "M_base" => vec!["theta_base"],
                 "E_pot" | "E_ground" | "E_balance" => base.to_vec(),
                 _ => vec![],
             }
         };
+        let p = |k: usize| format!("p[{k}]");
+        let v = |k: usize| format!("v[{k}]");
+        let all_p: Vec<String> = (0..=n).map(p).collect();
+        let dense: Vec<String> = all_p
+            .iter()
+            .cloned()
+            .chain((0..=n).map(v))
+            .chain(["y_m".into(), "v_m".into(), "y_H".into()])
+            .collect();
+        let ordered = |mut s: Vec<String>| {
+            s.sort_by_key(|x| index_of(x));
+            s
+        };
         for (i, deps) in &outputs {
-            let v = table.by_vr((*i - 1) as u32).unwrap();
-            assert_eq!(vars[i - 1].attr("name").unwrap(), v.name());
-            let deps = deps
-                .as_deref()
-                .expect("every output states its dependencies");
-            let want: Vec<String> = expected_deps(&v.name())
-                .iter()
-                .map(|d| index_of(d).to_string())
-                .collect();
-            assert_eq!(deps, want.join(" "), "dependencies of {}", v.name());
-            for d in deps.split_whitespace() {
-                let d: usize = d.parse().unwrap();
-                assert_eq!(vars[d - 1].attr("causality"), Some("input"));
+            let var = table.by_vr((*i - 1) as u32).unwrap();
+            let name = var.name();
+            assert_eq!(name_at(*i), name);
+            let (inputs, st) = split(deps, &name);
+            assert_eq!(
+                inputs,
+                expected_inputs(&name),
+                "input dependencies of {name}"
+            );
+            // spot checks of the state part (the runtime test checks all of them)
+            let want: Option<Vec<String>> = match name.as_str() {
+                "y_tip" => Some(vec![p(n)]),
+                "y_l" | "F_base" => Some(vec![p(0)]),
+                "theta[1]" => Some(vec![p(0), p(1)]),
+                "a_tip" => Some(dense.clone()),
+                "E_grav" | "E_joint" | "eps_rel" => Some(all_p.clone()),
+                "y_m" | "v_m" | "E_diss" | "W_ext" | "y_H" | "v_H_now" => Some(vec![name.clone()]),
+                "N" | "theta_valid" | "F_c_max" | "theta_max" | "alpha_max" => Some(vec![]),
+                _ => None,
+            };
+            if let Some(want) = want {
+                assert_eq!(st, ordered(want), "state dependencies of {name}");
             }
         }
+        // the derivatives' dependencies, in full
+        for ((i, deps), state) in derivatives.iter().zip(&states) {
+            let name = name_at(*i).to_string();
+            let (inputs, st) = split(deps, &name);
+            let (want_inputs, want_states): (Vec<&str>, Vec<String>) = match state.as_str() {
+                s if s.starts_with("p[") => (vec![], vec![format!("v{}", &s[1..])]),
+                s if s.starts_with("v[") => (all4.clone(), dense.clone()),
+                "y_m" => (vec![], vec!["v_m".into()]),
+                "v_m" => (vec![], vec![p(n), v(n), "y_m".into(), "v_m".into()]),
+                "E_diss" => (
+                    vec![],
+                    (0..=n)
+                        .map(v)
+                        .chain([p(n), "y_m".into(), "v_m".into()])
+                        .collect(),
+                ),
+                "W_ext" => (vec!["T_r", "M_r"], vec![v(n - 1), v(n)]),
+                "y_H" => (vec![], vec!["v_H_now".into()]),
+                "v_H_now" => (vec![], vec![p(n), "y_H".into()]),
+                other => panic!("unexpected state {other}"),
+            };
+            assert_eq!(inputs, want_inputs, "input dependencies of {name}");
+            assert_eq!(st, ordered(want_states), "state dependencies of {name}");
+        }
         // InitialUnknowns = FMPy's rule (validation.py): outputs with initial approx or
-        // calculated, plus calculated parameters; no derivatives (none declared)
+        // calculated, plus calculated parameters, plus every state and derivative with initial
+        // approx or calculated (fmi-rs wants every derivative: all are calculated)
         let initial = unknowns("InitialUnknowns");
         let expected: Vec<usize> = vars
             .iter()
             .enumerate()
-            .filter(|(_, sv)| {
+            .filter(|(i, sv)| {
                 let c = sv.attr("causality");
                 let init = sv.attr("initial").unwrap_or("calculated");
-                (c == Some("output") && (init == "approx" || init == "calculated"))
+                let calculated = init == "approx" || init == "calculated";
+                let state_or_der = is_state(i + 1) || sv.children[0].attr("derivative").is_some();
+                (c == Some("output") && calculated)
                     || c == Some("calculatedParameter")
+                    || (state_or_der && calculated)
             })
             .map(|(i, _)| i + 1)
             .collect();
@@ -394,7 +520,15 @@ fn model_structure_points_at_the_right_variables_with_real_dependencies() {
                     || f.initial == Some(Initial::Calculated)
             );
         }
+        for d in &derivatives {
+            assert!(
+                initial.iter().any(|u| u.0 == d.0),
+                "{} initial",
+                name_at(d.0)
+            );
+        }
         assert!(initial.iter().any(|u| u.0 == index_of("h_stable")));
+        assert!(initial.iter().any(|u| u.0 == index_of("p[0]")));
         assert!(
             !initial.iter().any(|u| u.0 == index_of("N")),
             "constant output"
