@@ -200,6 +200,13 @@ impl Instance {
     pub fn simulation(&self) -> Option<&Simulation> {
         self.sim.as_ref()
     }
+    /// The running simulation for changes (Model Exchange: `Simulation::set_continuous_states`,
+    /// `update_mode`, …), once initialised. Drops the cached outputs and derivatives first:
+    /// they are computed again from whatever the caller leaves in the simulation.
+    pub fn simulation_mut(&mut self) -> Option<&mut Simulation> {
+        self.invalidate();
+        self.sim.as_mut()
+    }
     /// Whether [`Instance::initialize`] has succeeded.
     pub fn is_initialized(&self) -> bool {
         self.sim.is_some()

@@ -1,23 +1,20 @@
-//! The ModelStructure's `dependencies` are what the FMU does: after a step, changing an input
-//! (without stepping) changes exactly the outputs the XML says depend on it, bit for bit.
+//! The ModelStructure's `dependencies` are what the FMU does. After a step, changing an input
+//! (without stepping) changes exactly the outputs and state derivatives the XML says depend on
+//! it, bit for bit; changing one continuous state (`Simulation::set_continuous_states`, as
+//! `fmi2SetContinuousStates` will) never changes an unknown that does not declare it, and every
+//! declared state dependency is seen to act in at least one of the configurations at N = 6.
 
 use sstruct::description::model_description;
 use sstruct::instance::Instance;
 use sstruct::variables::Causality;
+use std::collections::HashSet;
 
-/// Output names and their declared dependencies (input names), read from the generated XML.
-fn declared(n: usize) -> Vec<(String, Vec<String>)> {
-    let xml = model_description(n);
-    let names: Vec<String> = xml
-        .lines()
-        .filter_map(|l| {
-            let rest = l.trim_start().strip_prefix("<ScalarVariable name=\"")?;
-            Some(rest[..rest.find('"')?].to_string())
-        })
-        .collect();
-    let outputs = &xml[xml.find("<Outputs>").unwrap()..xml.find("</Outputs>").unwrap()];
-    outputs
-        .lines()
+/// `(name, declared dependencies by name)` of every `<Unknown>` in `tag` of the generated XML.
+fn declared(xml: &str, names: &[String], tag: &str) -> Vec<(String, Vec<String>)> {
+    let open = format!("<{tag}>");
+    let close = format!("</{tag}>");
+    let part = &xml[xml.find(&open).unwrap()..xml.find(&close).unwrap()];
+    part.lines()
         .filter_map(|l| {
             let index: usize = l
                 .split("index=\"")
@@ -36,22 +33,56 @@ fn declared(n: usize) -> Vec<(String, Vec<String>)> {
         .collect()
 }
 
+/// The outputs and then the state derivatives with their declared dependencies.
+fn unknowns(n: usize) -> Vec<(String, Vec<String>)> {
+    let xml = model_description(n);
+    let names: Vec<String> = xml
+        .lines()
+        .filter_map(|l| {
+            let rest = l.trim_start().strip_prefix("<ScalarVariable name=\"")?;
+            Some(rest[..rest.find('"')?].to_string())
+        })
+        .collect();
+    let mut u = declared(&xml, &names, "Outputs");
+    u.extend(declared(&xml, &names, "Derivatives"));
+    u
+}
+
+/// The names of the continuous states, in the order of `fmi2GetContinuousStates`.
+fn state_names(n: usize) -> Vec<String> {
+    (0..=n)
+        .map(|k| format!("p[{k}]"))
+        .chain((0..=n).map(|k| format!("v[{k}]")))
+        .chain(
+            ["y_m", "v_m", "E_diss", "W_ext", "y_H", "v_H_now"]
+                .iter()
+                .map(|s| s.to_string()),
+        )
+        .collect()
+}
+
 #[test]
-fn outputs_change_with_an_input_exactly_when_they_declare_it() {
-    // (N, impactor, body region with an end stop on every joint)
-    for (n, impactor, contact) in [
-        (2, false, false),
-        (6, false, false),
-        (6, true, false),
-        (6, false, true),
-        (12, false, false),
-    ] {
+fn unknowns_change_with_an_input_or_a_state_exactly_when_they_declare_it() {
+    // (N, impactor, body region with an end stop on every joint, time of the check)
+    let configs = [
+        // the short beam settles fast: check it while it still moves
+        (2, false, false, 0.05),
+        (6, false, false, 0.3),
+        // the cable taut (from 0.225 s until the mass rebounds)
+        (6, true, false, 0.25),
+        // in contact from about 0.1 s (gap 1 mm at 0.01 m/s) until the body rebounds
+        (6, false, true, 0.12),
+        (12, false, false, 0.3),
+    ];
+    // (unknown, state) pairs seen to act at N = 6, over its three configurations
+    let mut seen: HashSet<(String, String)> = HashSet::new();
+    for (n, impactor, contact, t_check) in configs {
         let mut inst = Instance::new(n).unwrap();
         if impactor {
             inst.set_by_name("impactor", 1.0).unwrap();
         }
         if contact {
-            // in contact at t = 0.3 s (gap 1 mm at 0.01 m/s), the stops engaged (0.002 rad)
+            // the stops engaged (0.002 rad)
             inst.set_by_name("contact", 1.0).unwrap();
             inst.set_by_name("v_H", 0.01).unwrap();
             for i in 1..n {
@@ -59,20 +90,27 @@ fn outputs_change_with_an_input_exactly_when_they_declare_it() {
                     .unwrap();
             }
         }
+        // at rest at the equilibrium under T_r, then a step of the tip torque (so that the
+        // power of M_r in der(W_ext) sees omega_tip): the beam moves and every unknown is
+        // generic at the check
         inst.set_by_name("T_r", 0.5).unwrap();
         inst.initialize().unwrap();
-        // move away from equilibrium so that every output is generic
-        inst.advance(0.0, 0.3).unwrap();
-        let outputs = declared(n);
-        assert_eq!(
-            outputs.len(),
-            inst.table()
-                .iter()
-                .filter(|v| v.family.causality == Causality::Output)
-                .count()
-        );
+        inst.set_by_name("M_r", 0.05).unwrap();
+        inst.advance(0.0, t_check).unwrap();
+        // the mode the laws give here (the cable taut, the contact closed), as a Model
+        // Exchange importer has it after handling the events: the held mode the derivatives
+        // use is the laws' own
+        inst.simulation_mut().unwrap().update_mode();
+        let unknowns = unknowns(n);
+        let table = inst.table().clone();
+        let outputs = table
+            .iter()
+            .filter(|v| v.family.causality == Causality::Output)
+            .count();
+        let m = sstruct::integrate::exchange::continuous_state_count(n);
+        assert_eq!(unknowns.len(), outputs + m);
         let read = |inst: &Instance| -> Vec<f64> {
-            outputs
+            unknowns
                 .iter()
                 .map(|(name, _)| inst.get_by_name(name).unwrap())
                 .collect()
@@ -87,13 +125,14 @@ fn outputs_change_with_an_input_exactly_when_they_declare_it() {
             let old = inst.get_by_name(input).unwrap();
             inst.set_by_name(input, value).unwrap();
             let after = read(&inst);
-            for ((name, deps), (b, a)) in outputs.iter().zip(before.iter().zip(&after)) {
-                let depends = deps.iter().any(|d| d == input);
-                if depends {
-                    // a direct feedthrough must be visible: the tip acceleration changes by
-                    // the input over the beam's effective tip mass, far above rounding
+            for ((name, deps), (b, a)) in unknowns.iter().zip(before.iter().zip(&after)) {
+                if deps.iter().any(|d| d == input) {
+                    // a direct feedthrough must be visible, far above rounding: an
+                    // acceleration changes by the input over an effective mass, a power by
+                    // the input times a velocity (tiny where the beam has come to rest)
                     assert!(
-                        (a - b).abs() > 1e-6,
+                        (a - b).abs() > 1e-6 * a.abs().max(b.abs()).max(1.0)
+                            || (a - b).abs() > 0.5 * a.abs().max(b.abs()),
                         "N={n}: {name} declares {input} but did not change ({b} -> {a})"
                     );
                 } else {
@@ -108,8 +147,61 @@ fn outputs_change_with_an_input_exactly_when_they_declare_it() {
             assert_eq!(
                 read(&inst),
                 before,
-                "restoring {input} restores the outputs"
+                "restoring {input} restores the unknowns"
+            );
+        }
+        // the continuous states, one at a time
+        let mut x = vec![0.0; m];
+        inst.simulation().unwrap().continuous_states(&mut x);
+        for (s, state) in state_names(n).iter().enumerate() {
+            assert_eq!(inst.get_by_name(state).unwrap().to_bits(), x[s].to_bits());
+            let mut moved = x.clone();
+            moved[s] += 1e-6 * x[s].abs().max(1.0);
+            let sim = inst.simulation_mut().unwrap();
+            sim.set_continuous_states(&moved).unwrap();
+            let after = read(&inst);
+            for ((name, deps), (b, a)) in unknowns.iter().zip(before.iter().zip(&after)) {
+                if deps.iter().any(|d| d == state) {
+                    if a.to_bits() != b.to_bits() && n == 6 {
+                        seen.insert((name.clone(), state.clone()));
+                    }
+                } else {
+                    assert_eq!(
+                        a.to_bits(),
+                        b.to_bits(),
+                        "N={n}: {name} changed with the state {state} ({b} -> {a}) but \
+                         declares {deps:?}"
+                    );
+                }
+            }
+            let sim = inst.simulation_mut().unwrap();
+            sim.set_continuous_states(&x).unwrap();
+            assert_eq!(
+                read(&inst),
+                before,
+                "restoring {state} restores the unknowns"
             );
         }
     }
+    // every declared state dependency acts somewhere at N = 6 (the cable's only with the
+    // impactor, the contact's and the stops' only with the body region), except the cable's
+    // elongation in der(E_diss): its dissipation (F_d - k_d e) de/dt is c_d (de/dt)^2 while
+    // the cable pulls and -k_d e de/dt only while its force is clipped at 0 (the drop mass
+    // rebounding faster than the cable relaxes), a regime this run never enters
+    let only_when_clipped = ["der(E_diss) on p[6]", "der(E_diss) on y_m"];
+    let mut unseen = Vec::new();
+    for (name, deps) in unknowns(6) {
+        for d in deps.iter().filter(|d| state_names(6).contains(d)) {
+            let pair = format!("{name} on {d}");
+            if !seen.contains(&(name.clone(), d.clone()))
+                && !only_when_clipped.contains(&pair.as_str())
+            {
+                unseen.push(pair);
+            }
+        }
+    }
+    assert!(
+        unseen.is_empty(),
+        "declared but never seen to act: {unseen:?}"
+    );
 }
