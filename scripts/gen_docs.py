@@ -32,24 +32,39 @@ GROUPS = [
     ("calculatedParameter", "Calculated parameters (read after initialisation)"),
     ("input", "Inputs (set any time, held over each step)"),
     ("output", "Outputs"),
+    ("local", "Continuous states and their derivatives (Model Exchange; read only)"),
     ("independent", "Independent variable"),
 ]
 
 
 def family_of(name: str) -> tuple[str, int | None]:
+    """``M0[2]`` -> (``M0``, 2); ``der(p[3])`` -> (``der(p)``, 3); a scalar -> (name, None)."""
+    m = re.fullmatch(r"der\((.+)\[(\d+)\]\)", name)
+    if m:
+        return f"der({m.group(1)})", int(m.group(2))
     m = re.fullmatch(r"(.+)\[(\d+)\]", name)
     return (m.group(1), int(m.group(2))) if m else (name, None)
 
 
-def template(descs: list[str], letter: str) -> str:
-    """The description of a family with the index written as a letter (from elements 1 and 2)."""
+def indexed_name(base: str, letter: str) -> str:
+    """``M0`` -> ``M0[i]``; ``der(p)`` -> ``der(p[j])`` (FMI puts the index inside der)."""
+    m = re.fullmatch(r"der\((.+)\)", base)
+    return f"der({m.group(1)}[{letter}])" if m else f"{base}[{letter}]"
+
+
+def template(descs: list[str], letter: str, first: int = 1) -> str:
+    """The description of a family with the index written as a letter (from its first two
+    elements, indices ``first`` and ``first + 1``; every occurrence of the index is replaced)."""
     if len(descs) < 2:
         return descs[0]
     a, b = descs[0], descs[1]
+    guess = a.replace(str(first), letter)
+    if guess == b.replace(str(first + 1), letter):
+        return guess
     pre = os.path.commonprefix([a, b])
     suf = os.path.commonprefix([a[::-1], b[::-1]])[::-1]
     mid = a[len(pre): len(a) - len(suf)] if len(pre) + len(suf) <= len(a) else ""
-    if mid == "1":
+    if mid == str(first):
         return pre + letter + suf
     return a
 
@@ -72,7 +87,8 @@ def render(md) -> str:
     lines = [BEGIN, ""]
     lines.append(f"Generated from the model description of the default FMU (N = {n}; GUID `{md.guid}`). "
                  "Per-link variables are indexed k = 1..N, per-joint variables i = 1..N-1, link 1 and "
-                 "joint 1 at the clamp. Value references are those of this N.")
+                 "joint 1 at the clamp; per-node variables j = 0..N, node 0 the clamped end and node N "
+                 "the tip. Value references are those of this N.")
     lines.append("")
     for causality, title in GROUPS:
         rows = [(b, vs) for b, vs in fams.items() if vs[0][1].causality == causality]
@@ -83,8 +99,8 @@ def render(md) -> str:
         for base, vs in rows:
             v0 = vs[0][1]
             indexed = vs[0][0] is not None
-            letter = "k" if len(vs) == n else "i"
-            name = f"`{base}[{letter}]`" if indexed else f"`{base}`"
+            letter = {n: "k", n + 1: "j"}.get(len(vs), "i")
+            name = f"`{indexed_name(base, letter)}`" if indexed else f"`{base}`"
             unit = v0.unit or ("" if v0.type != "Real" else "1")
             if v0.unit and v0.declaredType is not None:
                 du = v0.displayUnit or v0.declaredType.displayUnit
@@ -93,7 +109,7 @@ def render(md) -> str:
             vr = f"{vs[0][1].valueReference}" + (f"–{vs[-1][1].valueReference}" if len(vs) > 1 else "")
             start = fmt_start([v.start for _, v in vs])
             kind = v0.type + ("" if v0.variability in ("continuous", "fixed") else f", {v0.variability}")
-            desc = template([v.description or "" for _, v in vs], letter).replace("|", "\\|")
+            desc = template([v.description or "" for _, v in vs], letter, vs[0][0] or 0).replace("|", "\\|")
             lines.append(f"| {name} | {kind} | {unit} | {start} | {vr} | {desc} |")
         lines.append("")
     lines.append(END)
