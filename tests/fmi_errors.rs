@@ -104,15 +104,20 @@ fn nan_input_is_discarded_with_the_last_successful_time() {
         );
     }
     assert_eq!((t, term), (0.01, fmi2False));
-    // outputs are those of the last good time; T_r reads back as set
-    let (t_r, a_tip) = (fmu.vr("T_r"), fmu.vr("a_tip"));
+    // outputs are those of the last good time; T_r reads back as set; what T_r feeds through
+    // to (a_tip, and now the state derivatives der(v[k]), der(W_ext)) is left out here: it is
+    // not a plain read of the last good state (a_tip is checked below)
+    let t_r = fmu.vr("T_r");
+    let fed = |v: &sstruct::variables::Variable| {
+        v.family.feedthrough.contains(&sstruct::variables::Var::TR)
+    };
     assert!(fmu.get_real("T_r").1.is_nan());
     let reals = fmu
         .table
         .iter()
         .filter(|v| v.family.ty == sstruct::variables::VarType::Real);
     for (v, b) in reals.zip(&before) {
-        if v.vr != t_r && v.vr != a_tip {
+        if v.vr != t_r && !fed(&v) {
             let (st, a) = fmu.get_real(&v.name());
             assert_eq!((st, a.to_bits()), (fmi2OK, b.to_bits()), "{}", v.name());
         }
