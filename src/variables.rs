@@ -795,13 +795,12 @@ pub fn derivative_of(var: Var) -> Option<Var> {
     })
 }
 
-/// The continuous state (0-based, in the order of `fmi2GetContinuousStates`) that variable `v`
-/// is, if it is one: `p[k]` is `k`, `v[k]` is `N + 1 + k`, then `y_m` … `v_H_now`.
-pub fn state_index(v: &Variable, n: usize) -> Option<usize> {
+/// Position of element `index` of state family `var` among the continuous states.
+fn exchange_position(var: Var, index: usize, n: usize) -> Option<usize> {
     let nodes = n + 1;
-    match v.family.var {
-        Var::P => Some(v.index),
-        Var::V => Some(nodes + v.index),
+    match var {
+        Var::P => Some(index),
+        Var::V => Some(nodes + index),
         var => SCALAR_STATES
             .iter()
             .position(|&s| s == var)
@@ -809,18 +808,16 @@ pub fn state_index(v: &Variable, n: usize) -> Option<usize> {
     }
 }
 
+/// The continuous state (0-based, in the order of `fmi2GetContinuousStates`) that variable `v`
+/// is, if it is one: `p[k]` is `k`, `v[k]` is `N + 1 + k`, then `y_m` … `v_H_now`.
+pub fn state_index(v: &Variable, n: usize) -> Option<usize> {
+    exchange_position(v.family.var, v.index, n)
+}
+
 /// The continuous state (0-based, in the order of `fmi2GetContinuousStates`) whose derivative
 /// variable `v` is (`der(p[k])` → `k`, `der(y_m)` → `2 (N + 1)`), if it is a derivative.
 pub fn derivative_index(v: &Variable, n: usize) -> Option<usize> {
-    let nodes = n + 1;
-    match derivative_of(v.family.var)? {
-        Var::P => Some(v.index),
-        Var::V => Some(nodes + v.index),
-        var => SCALAR_STATES
-            .iter()
-            .position(|&s| s == var)
-            .map(|i| 2 * nodes + i),
-    }
+    exchange_position(derivative_of(v.family.var)?, v.index, n)
 }
 
 /// The continuous states (0-based, ascending, in the order of `fmi2GetContinuousStates`) that

@@ -4,6 +4,9 @@
 //! `fmi2SetContinuousStates` will) never changes an unknown that does not declare it, and every
 //! declared state dependency is seen to act in at least one of the configurations at N = 6.
 
+mod common;
+
+use common::state_names;
 use sstruct::description::model_description;
 use sstruct::instance::Instance;
 use sstruct::variables::Causality;
@@ -46,19 +49,6 @@ fn unknowns(n: usize) -> Vec<(String, Vec<String>)> {
     let mut u = declared(&xml, &names, "Outputs");
     u.extend(declared(&xml, &names, "Derivatives"));
     u
-}
-
-/// The names of the continuous states, in the order of `fmi2GetContinuousStates`.
-fn state_names(n: usize) -> Vec<String> {
-    (0..=n)
-        .map(|k| format!("p[{k}]"))
-        .chain((0..=n).map(|k| format!("v[{k}]")))
-        .chain(
-            ["y_m", "v_m", "E_diss", "W_ext", "y_H", "v_H_now"]
-                .iter()
-                .map(|s| s.to_string()),
-        )
-        .collect()
 }
 
 #[test]

@@ -360,15 +360,7 @@ fn model_structure_points_at_the_right_variables_with_real_dependencies() {
         };
         // the continuous states, in the order of fmi2GetContinuousStates, are what the
         // `derivative` attributes point at, in the order of the Derivatives list
-        let states: Vec<String> = (0..=n)
-            .map(|k| format!("p[{k}]"))
-            .chain((0..=n).map(|k| format!("v[{k}]")))
-            .chain(
-                ["y_m", "v_m", "E_diss", "W_ext", "y_H", "v_H_now"]
-                    .iter()
-                    .map(|s| s.to_string()),
-            )
-            .collect();
+        let states = common::state_names(n);
         let derivatives = unknowns("Derivatives");
         assert_eq!(derivatives.len(), states.len());
         for ((i, _), state) in derivatives.iter().zip(&states) {
