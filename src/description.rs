@@ -22,7 +22,8 @@ use std::collections::BTreeSet;
 use std::fmt;
 use std::io::{self, Write};
 
-/// Largest `N` an FMU can be packaged for (the XML grows as 11 N variables).
+/// Largest `N` an FMU can be packaged for (the XML has about 15 N variables, and the dense
+/// `Derivatives` rows of `der(v[k])` make it grow as N²: 21 MB at N = 1000).
 pub const MAX_FMU_LINKS: usize = 10_000;
 
 /// Smallest `N` an FMU can be packaged for (one preloaded joint).
@@ -57,7 +58,7 @@ impl fmt::Display for LinksError {
             LinksError::TooMany(n) => write!(
                 f,
                 "N = {n} links is too many: an FMU is packaged for at most {MAX_FMU_LINKS} links \
-                 (its modelDescription.xml has 11 N variables)"
+                 (its modelDescription.xml has about 15 N variables)"
             ),
         }
     }
