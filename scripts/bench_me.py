@@ -46,11 +46,12 @@ def me(path, rtol):
     )
 
 
-def on_grid(res):
-    t = res["time"]
-    keep = np.isclose(t, np.round(t / 1e-3) * 1e-3, rtol=0, atol=1e-12)
-    keep &= np.concatenate([[True], np.diff(t) > 0])
-    return res[keep]
+def at(res, times):
+    """y_tip of an ME result at ``times`` (the nearest row; FMPy adds each event twice)."""
+    t, first = np.unique(res["time"], return_index=True)
+    j = np.clip(np.searchsorted(t, times), 1, len(t) - 1)
+    j = np.where(np.abs(t[j - 1] - times) < np.abs(t[j] - times), j - 1, j)
+    return res["y_tip"][first[j]]
 
 
 def main():
@@ -58,7 +59,8 @@ def main():
     ap.add_argument("--fmu", default="fmu/sstruct.fmu")
     ap.add_argument("--repeats", type=int, default=5)
     a = ap.parse_args()
-    ref = cs(a.fmu, 1e-6)["y_tip"]
+    ref_run = cs(a.fmu, 1e-6)
+    ref, grid = ref_run["y_tip"], ref_run["time"]
     configs = [("CS located, h_int = 4e-5 s", lambda: cs(a.fmu, 4e-5)),
                ("CS located, h_int = 1e-5 s", lambda: cs(a.fmu, 1e-5))]
     configs += [(f"ME CVode, rtol = {r:.0e}", lambda r=r: me(a.fmu, r)) for r in (1e-6, 1e-8, 1e-10, 1e-11, 1e-12)]
@@ -69,7 +71,7 @@ def main():
             t0 = time.perf_counter()
             res = run()
             best[name] = min(best[name], time.perf_counter() - t0)
-            y = on_grid(res)["y_tip"] if name.startswith("ME") else res["y_tip"]
+            y = at(res, grid) if name.startswith("ME") else res["y_tip"]
             err[name] = float(np.max(np.abs(y - ref)))
     print(f"paper rig, 1 s, output every 1 ms; min wall time of {a.repeats} interleaved runs")
     for name, _ in configs:

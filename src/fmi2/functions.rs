@@ -459,9 +459,11 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 }
 
 // ---------------------------------------------------------------------------------------------
-// Derivatives: not provided
+// Derivatives: the state derivatives' directional derivative; no input or output derivatives
 
-/// `fmi2GetDirectionalDerivative`: not provided (`providesDirectionalDerivative = false`).
+/// `fmi2GetDirectionalDerivative`: `dvUnknown = J dvKnown` for unknowns that are state
+/// derivatives (`der(p[k])`, …) and knowns that are continuous states or inputs — analytic, in
+/// the current mode ([`crate::model::jacobian`]); outputs as unknowns are refused by name.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: fmi2Component,
@@ -472,15 +474,19 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     dvKnown: *const fmi2Real,
     dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
-    let _ = (vUnknown_ref, vKnown_ref, dvKnown, dvUnknown);
     with_component(
         c,
         m::GET_DIRECTIONAL_DERIVATIVE,
         || format!("nUnknown = {nUnknown}, nKnown = {nKnown}"),
-        |_| {
-            unsupported(
-                "directional derivatives are not provided (providesDirectionalDerivative = false)",
-            )
+        |comp| {
+            let unknowns = slice(vUnknown_ref, nUnknown, "vUnknown_ref")?;
+            let knowns = slice(vKnown_ref, nKnown, "vKnown_ref")?;
+            let seeds = slice(dvKnown, nKnown, "dvKnown")?;
+            let out = slice_mut(dvUnknown, nUnknown, "dvUnknown")?;
+            let unknowns = comp.roles(unknowns, true)?;
+            let knowns = comp.roles(knowns, false)?;
+            comp.core
+                .directional_derivative(&unknowns, &knowns, seeds, out)
         },
     )
 }

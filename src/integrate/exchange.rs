@@ -17,6 +17,13 @@ use crate::model::loads::Loads;
 use crate::model::maxima;
 use crate::model::params::Params;
 
+/// How close in time (s) to a switch an event's state may be and still take the regime the
+/// motion enters rather than the one its sign test gives: an importer's root finder stops within
+/// its tolerance of the root, on either side (CVode to about 1e-14 s here). 1 ns is far below
+/// every time scale of the beam (its fastest mode is about 0.1 ms), so the regime chosen is the
+/// one the state is in a nanosecond later.
+pub const EVENT_TIME_TOLERANCE: f64 = 1e-9;
+
 /// Number of running maxima at the end of the state vector, not exchanged.
 const MAXIMA: usize = 3;
 
@@ -132,11 +139,15 @@ impl Simulation {
         self.chain.event_indicators(&self.x, &self.regimes, out)
     }
 
-    /// At an event: the mode the laws give at the current state, and the running maxima raised
-    /// to it. Returns whether the mode changed.
+    /// At an event: the mode the state is entering ([`crate::model::chain::Chain::regimes_entering`]
+    /// within [`EVENT_TIME_TOLERANCE`] of a switch, the laws' own sign tests elsewhere), and the
+    /// running maxima raised to the state. Returns whether the mode changed.
     pub fn update_mode(&mut self) -> bool {
         let old = self.regimes.clone();
-        self.chain.regimes_at(&self.x, &mut self.regimes);
+        let mut dx = vec![0.0; self.x.len()];
+        self.chain.derivative(&self.x, self.loads, &mut dx);
+        self.chain
+            .regimes_entering(&self.x, &dx, EVENT_TIME_TOLERANCE, &mut self.regimes);
         maxima::update(&self.chain, &mut self.x);
         old != self.regimes
     }

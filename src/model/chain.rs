@@ -467,6 +467,64 @@ impl Chain {
         }
     }
 
+    /// The regimes at `x` that the motion `dx` (the state's time derivative there) is entering:
+    /// [`Chain::regimes_at`], except that a law within `dt` (s) of one of its switches — its
+    /// switching value `s` with `|s| ≤ |ṡ| dt` — takes the regime on the side `ṡ` points to.
+    /// What an event needs: an importer's root finder stops within its time tolerance of a
+    /// switch, on either side, and the mode must be the one the state is about to be in, else
+    /// the guard it has just crossed reads ≥ 0 again and the switch is lost. Away from every
+    /// switch (the state more than `dt` from it) it is exactly `regimes_at`.
+    pub fn regimes_entering(&self, x: &[f64], dx: &[f64], dt: f64, regimes: &mut Regimes) {
+        self.regimes_at(x, regimes);
+        // the side a switching value s is on, or heading to when it is within dt of zero
+        let side = |s: f64, s_dot: f64| {
+            if s.abs() <= s_dot.abs() * dt {
+                s_dot > 0.0
+            } else {
+                s > 0.0
+            }
+        };
+        let (n, lay) = (self.n, self.layout());
+        if let Some(imp) = &self.impactor {
+            let e = x[n] - x[lay.y_m()] - imp.l_d;
+            let e_dot = x[lay.v() + n] - x[lay.v_m()];
+            let e_ddot = dx[lay.v() + n] - dx[lay.v_m()];
+            let pull = imp.k_d * e + imp.c_d * e_dot;
+            let pull_dot = imp.k_d * e_dot + imp.c_d * e_ddot;
+            regimes.cable = if !side(e, e_dot) {
+                CableRegime::Slack
+            } else if side(pull, pull_dot) {
+                CableRegime::Pulling
+            } else {
+                CableRegime::Clipped
+            };
+        }
+        if self.contact.is_some() {
+            let delta = x[n] - x[lay.y_h()];
+            let delta_dot = x[lay.v() + n] - x[lay.v_h()];
+            regimes.contact = side(delta, delta_dot);
+        }
+        if self.stops.any() {
+            let v = &x[lay.v()..lay.v() + n + 1];
+            for i in 0..n - 1 {
+                if !self.stops.has(i) {
+                    continue;
+                }
+                let alpha = self.alpha(x, i);
+                let alpha_dot = self.alpha(v, i);
+                let s = self.stops.switching_value(i, alpha);
+                let s_dot = if alpha >= 0.0 { alpha_dot } else { -alpha_dot };
+                regimes.stops[i] = if !side(s, s_dot) {
+                    StopRegime::Free
+                } else if alpha > 0.0 || (alpha == 0.0 && alpha_dot > 0.0) {
+                    StopRegime::Upper
+                } else {
+                    StopRegime::Lower
+                };
+            }
+        }
+    }
+
     /// Number of guards [`Chain::guards`] writes: 2 for the impactor's cable, 1 for the contact,
     /// 1 per joint when any joint has an end stop.
     pub fn guard_count(&self) -> usize {

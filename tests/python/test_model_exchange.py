@@ -46,14 +46,15 @@ def cs_run(path, stop, start_values, output_interval=1e-3):
     )
 
 
-def on_grid(res, step):
-    """The rows of an ME result at the output grid ``k * step`` (not the extra event rows)."""
-    t = res["time"]
-    k = np.round(t / step)
-    keep = np.isclose(t, k * step, rtol=0, atol=1e-12)
-    # at an event FMPy records the instant twice; keep the first row of each grid time
-    keep &= np.concatenate([[True], np.diff(t) > 0])
-    return res[keep]
+def at(res, times, name="y_tip"):
+    """``name`` of an ME result at ``times``: the row nearest each time (FMPy records the
+    output grid, plus each event's instant twice; an event a few ulps from a grid point stands
+    for it), which must be within 1e-9 s of it."""
+    t, first = np.unique(res["time"], return_index=True)
+    j = np.clip(np.searchsorted(t, times), 1, len(t) - 1)
+    j = np.where(np.abs(t[j - 1] - times) < np.abs(t[j] - times), j - 1, j)
+    assert np.max(np.abs(t[j] - times)) <= 1e-9
+    return res[name][first[j]]
 
 
 def event_times(res):
@@ -83,8 +84,9 @@ def test_the_fmu_offers_model_exchange_beside_co_simulation(fmu_path):
     assert md.modelExchange.modelIdentifier == "sstruct"
     assert md.coSimulation.modelIdentifier == "sstruct"
     assert md.numberOfEventIndicators == 6 + 2
-    states = [d.variable.name for d in md.derivatives]
-    assert len(states) == 2 * 7 + 6
+    states = [d.variable.derivative.name for d in md.derivatives]
+    nodes = [f"p[{k}]" for k in range(7)] + [f"v[{k}]" for k in range(7)]
+    assert states == nodes + ["y_m", "v_m", "E_diss", "W_ext", "y_H", "v_H_now"]
     assert md.modelExchange.providesDirectionalDerivative
 
 
@@ -92,9 +94,7 @@ def test_cvode_on_the_paper_rig_matches_the_located_core(fmu_path):
     start = {"impactor": True}
     me = me_run(fmu_path, 1.0, start)
     cs = cs_run(fmu_path, 1.0, start)
-    grid = on_grid(me, 1e-3)
-    assert len(grid) == len(cs)
-    err = np.max(np.abs(grid["y_tip"] - cs["y_tip"]))
+    err = np.max(np.abs(at(me, cs["time"]) - cs["y_tip"]))
     print(f"rig, 1 s: max |y_tip(ME, CVode) - y_tip(CS, located)| = {err:.3e} m")
     assert err <= 1e-7
     # every cable switch where the located core has one, within 1e-6 s
@@ -105,6 +105,7 @@ def test_cvode_on_the_paper_rig_matches_the_located_core(fmu_path):
     got = event_times(me)
     print(f"switches: ME {got}, located core {want}")
     assert len(want) >= 3 and len(got) == len(want)
+    print(f"largest switch-time difference {np.max(np.abs(got - want)):.2e} s")
     assert np.max(np.abs(got - want)) <= 1e-6
 
 
@@ -114,19 +115,21 @@ def test_cvode_matches_the_located_core_at_other_sizes(build_fmu, links):
     start = {"impactor": True}
     me = me_run(path, 0.3, start)
     cs = cs_run(path, 0.3, start)
-    err = np.max(np.abs(on_grid(me, 1e-3)["y_tip"] - cs["y_tip"]))
+    err = np.max(np.abs(at(me, cs["time"]) - cs["y_tip"]))
     print(f"N = {links}, 0.3 s: max |y_tip difference| = {err:.3e} m")
     assert err <= 1e-7
     assert len(event_times(me)) >= 1
 
 
 def test_cvode_on_a_long_beam(build_fmu):
-    # N = 600 (1 206 states): no gravity (the default 60 m beam would sag past the model),
-    # a 10 mN tip load for 2 ms
+    # N = 600 (1 206 states): no gravity (the default 60 m beam would sag past the model), the
+    # straight beam at rest released under a 10 mN tip load, 2 ms
     path = build_fmu(600)
-    start = {"g": 0.0, "T_r": 0.01}
+    start = {"g": 0.0, "init_static": False, "T_r": 0.01}
     me = me_run(path, 2e-3, start, output_interval=1e-4)
     cs = cs_run(path, 2e-3, start, output_interval=1e-4)
-    err = np.max(np.abs(on_grid(me, 1e-4)["y_tip"] - cs["y_tip"]))
-    print(f"N = 600, 2 ms: max |y_tip difference| = {err:.3e} m")
+    err = np.max(np.abs(at(me, cs["time"]) - cs["y_tip"]))
+    moved = np.max(np.abs(cs["y_tip"] - cs["y_tip"][0]))
+    print(f"N = 600, 2 ms: the tip moves {moved:.3e} m; max |y_tip difference| = {err:.3e} m")
+    assert moved > 1e-7  # the comparison is not of two beams at rest
     assert err <= 1e-7

@@ -27,7 +27,8 @@ def test_the_fmu_declares_what_the_table_says(build_fmu, links):
     md = read_model_description(str(build_fmu(links)), validate=True)
     assert md.fmiVersion == "2.0"
     assert md.coSimulation.modelIdentifier == "sstruct"
-    assert md.modelExchange is None
+    # both interfaces from the same binary
+    assert md.modelExchange.modelIdentifier == "sstruct"
     names = [v.name for v in md.modelVariables]
     # 11 families per link/joint: 3 per link, 8 per joint
     per_link = sum(1 for n in names if n.startswith("theta[")), sum(1 for n in names if n.startswith("alpha["))
@@ -52,8 +53,15 @@ def test_the_fmu_declares_what_the_table_says(build_fmu, links):
         "E_ground": base,
         "E_balance": base,
     }
+    # each output's dependencies: its feedthrough inputs, and (for Model Exchange) the
+    # continuous states it is computed from, nothing else
+    inputs = {"T_r", "M_r", "y_base", "theta_base"}
+    states = {d.variable.derivative.name for d in md.derivatives}
     for name, u in outputs.items():
-        assert sorted(d.name for d in u.dependencies) == feed.get(name, []), name
+        deps = {d.name for d in u.dependencies}
+        assert sorted(deps & inputs) == feed.get(name, []), name
+        assert deps - inputs <= states, name
+    assert {d.name for d in outputs["y_tip"].dependencies} == {f"p[{links}]"}
     # angles carry rad with the deg display unit through their declared type
     theta = next(v for v in md.modelVariables if v.name == "theta[1]")
     assert theta.declaredType.unit == "rad" and theta.declaredType.displayUnit == "deg"
