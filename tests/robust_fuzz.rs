@@ -35,22 +35,18 @@
 
 #[path = "robust/fmi2.rs"]
 mod fmi2;
-
-use fmi2::*;
+#[path = "robust/fuzz.rs"]
+mod fuzz;
 #[path = "robust/seeded.rs"]
 mod seeded;
+
+use fmi2::*;
+use fuzz::*;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestCaseError};
-use sstruct::model::params::{rule_of, Rule};
-use sstruct::variables::{Causality, Table, VarType, Variability};
+use sstruct::variables::Table;
 use std::cell::RefCell;
-use std::collections::BTreeMap;
-use std::ffi::{c_char, c_int, CStr, CString};
-use std::io::Write;
+use std::ffi::{c_char, c_int, CStr};
 use std::ptr::{null, null_mut};
-use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::Mutex;
-use std::time::{Duration, Instant};
 
 // ---------------------------------------------------------------------------------------------
 // The reference model
@@ -213,12 +209,6 @@ fn allowed(f: F, s: St) -> bool {
 // ---------------------------------------------------------------------------------------------
 // Operations
 
-/// Instance slot: 0 (N = 6), 1 (N = 2), or 2 = the NULL component.
-type Slot = usize;
-const NULL_SLOT: Slot = 2;
-/// FMU-state slots per instance.
-const STATE_SLOTS: usize = 3;
-
 #[derive(Clone, Debug)]
 enum Op {
     Platform,
@@ -366,25 +356,6 @@ impl Op {
     }
 }
 
-/// An FMI type for get/set: 0 Real (most), 1 Integer, 2 Boolean, 3 String.
-fn real_mostly() -> impl Strategy<Value = u8> {
-    prop_oneof![6 => Just(0u8), 1 => Just(1u8), 1 => Just(2u8), 1 => Just(3u8)]
-}
-
-fn slot() -> impl Strategy<Value = Slot> {
-    prop_oneof![12 => Just(0usize), 6 => Just(1usize), 1 => Just(NULL_SLOT)]
-}
-
-/// A flag that is set in one call of twelve: the hostile variant of an argument.
-fn rare() -> impl Strategy<Value = bool> {
-    proptest::bool::weighted(0.08)
-}
-
-/// Most selectors below read a byte: values under 200 choose a valid argument, the rest one of
-/// the hostile variants, so that sequences get far into the state machine and still meet every
-/// kind of bad argument.
-const VALID_BELOW: u8 = 200;
-
 fn op() -> impl Strategy<Value = Op> {
     let st = 0..STATE_SLOTS;
     prop_oneof![
@@ -434,21 +405,10 @@ fn op() -> impl Strategy<Value = Op> {
 // ---------------------------------------------------------------------------------------------
 // The fixed environment: resources, value references
 
-/// Everything a sequence needs that does not change: one resources folder per N, and hostile
-/// ones.
+/// Everything a sequence needs that does not change: the resources folders (one per N, and
+/// hostile ones) and the records of running beams.
 struct Env {
-    ns: [usize; 2],
-    uris: [CString; 2],
-    guids: [CString; 2],
-    tables: [Table; 2],
-    /// `resources/sstruct.cfg` claiming 10⁹ links.
-    absurd_uri: CString,
-    absurd_guid: CString,
-    /// `resources/sstruct.cfg` with garbage in it.
-    garbage_uri: CString,
-    /// A folder that does not exist.
-    missing_uri: CString,
-    logger: Logger,
+    res: Resources,
     /// Serialized state of each slot's beam, running (Step Complete at `running_time`).
     running: [Vec<u8>; 2],
     /// The same with a 10⁸ N tip load set: its next step diverges.
@@ -458,24 +418,10 @@ struct Env {
 
 impl Env {
     fn new() -> Env {
-        let ns = [6, 2];
-        let dirs = ns.map(|n| unpacked_fmu("fuzz", n));
-        let bad = |name: &str, cfg: &[u8]| {
-            let d = scratch(&format!("fuzz-{name}")).join("resources");
-            std::fs::create_dir_all(&d).unwrap();
-            std::fs::write(d.join(sstruct::description::RESOURCE_FILE), cfg).unwrap();
-            CString::new(file_uri(&d)).unwrap()
-        };
+        let res = Resources::new("fuzz");
+        let ns = res.ns;
         Env {
-            ns,
-            uris: [resource_uri(&dirs[0]), resource_uri(&dirs[1])],
-            guids: [guid(ns[0]), guid(ns[1])],
-            tables: ns.map(Table::new),
-            absurd_uri: bad("absurd", b"links = 1000000000\n"),
-            absurd_guid: CString::new("{sstruct-1000000000-links}").unwrap(),
-            garbage_uri: bad("garbage", b"\xff\x00links = = -3 %s%n\n"),
-            missing_uri: CString::new(file_uri(&scratch("fuzz-missing").join("nowhere"))).unwrap(),
-            logger: c_logger(),
+            res,
             running: ns.map(|n| running_record(n, 0.4)),
             diverging: ns.map(|n| running_record(n, 1e8)),
             running_time: 0.01,
@@ -483,7 +429,6 @@ impl Env {
     }
 }
 
-/// The serialized state of a beam of `n` links after 10 steps of 1 ms under a tip load.
 fn running_record(n: usize, load: f64) -> Vec<u8> {
     let mut fmu = Fmu::new("fuzz-record", n);
     fmu.initialize();
@@ -494,47 +439,13 @@ fn running_record(n: usize, load: f64) -> Vec<u8> {
     }
     assert_eq!(fmu.set_real(t_r, load), OK);
     let mut s: FmuState = null_mut();
-    let mut size = 0;
-    // SAFETY: live instance, valid out-pointers, a buffer of `size` bytes; freed once.
+    // SAFETY: live instance, valid out-pointer; the state is freed once.
     unsafe {
         assert_eq!(fmi2GetFMUstate(fmu.c, &mut s), OK);
-        assert_eq!(fmi2SerializedFMUstateSize(fmu.c, s, &mut size), OK);
-        let mut b = vec![0u8; size];
-        assert_eq!(
-            fmi2SerializeFMUstate(fmu.c, s, b.as_mut_ptr().cast::<c_char>(), size),
-            OK
-        );
+        let b = serialized(fmu.c, s);
         assert_eq!(fmi2FreeFMUstate(fmu.c, &mut s), OK);
         b
     }
-}
-
-/// How a variable of table `t` may be written in state `s` (the model's view, from the table and
-/// `RULES`): `None` = must be refused whatever the value.
-fn set_rule(t: &Table, vr: u32, s: St) -> Option<SetRule> {
-    let v = t.by_vr(vr).ok()?;
-    let fam = v.family;
-    match fam.causality {
-        Causality::Input => Some(SetRule::Input),
-        Causality::Parameter if fam.variability != Variability::Constant => {
-            if matches!(s, St::Instantiated | St::InitializationMode) {
-                Some(match fam.ty {
-                    VarType::Boolean => SetRule::Boolean,
-                    _ => SetRule::Real(rule_of(fam.name)),
-                })
-            } else {
-                None
-            }
-        }
-        _ => None,
-    }
-}
-
-#[derive(Clone, Copy, Debug)]
-enum SetRule {
-    Input,
-    Boolean,
-    Real(Rule),
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -574,43 +485,15 @@ struct Blob {
     time: f64,
 }
 
-/// What a call's status must be.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Expect {
-    /// Any valid status.
-    Any,
-    /// `fmi2Error`.
-    Error,
-    /// `fmi2OK` or `fmi2Warning`.
-    Success,
-    /// Not `fmi2OK`/`fmi2Warning` (an error or, for a step, a discard).
-    Refused,
-}
-
-type R = Result<(), TestCaseError>;
-
-fn fail(msg: String) -> TestCaseError {
-    TestCaseError::fail(msg)
-}
-
 struct World<'e> {
     env: &'e Env,
     slots: [Option<Inst>; 2],
     blobs: Vec<Blob>,
-    stats: &'e RefCell<Stats>,
-}
-
-#[derive(Default)]
-struct Stats {
-    calls: u64,
-    coverage: BTreeMap<(F, Option<St>), u64>,
-    statuses: [u64; 6],
-    /// Time spent per operation kind.
-    time: BTreeMap<&'static str, Duration>,
+    stats: &'e RefCell<Stats<F, St>>,
 }
 
 impl<'e> World<'e> {
-    fn new(env: &'e Env, stats: &'e RefCell<Stats>) -> Self {
+    fn new(env: &'e Env, stats: &'e RefCell<Stats<F, St>>) -> Self {
         World {
             env,
             slots: [None, None],
@@ -618,7 +501,6 @@ impl<'e> World<'e> {
             stats,
         }
     }
-
     /// The component and model state of `slot` (NULL and `None` when empty or the NULL slot);
     /// clears its log and records the coverage of `f`.
     fn begin(&mut self, f: F, slot: Slot) -> (Component, Option<St>) {
@@ -631,47 +513,20 @@ impl<'e> World<'e> {
             }
             None => (null_mut(), None),
         };
-        let mut stats = self.stats.borrow_mut();
-        stats.calls += 1;
-        *stats.coverage.entry((f, st)).or_default() += 1;
+        self.stats.borrow_mut().record(f, st);
         (c, st)
     }
 
     /// Checks `status` of `f` on `slot` (model state `st`) against `expect`, and applies the
     /// generic effects: an error moves the instance to the Error state.
     fn end(&mut self, f: F, slot: Slot, st: Option<St>, status: Status, expect: Expect) -> R {
-        self.stats.borrow_mut().statuses[status.clamp(0, 5) as usize] += 1;
+        self.stats.borrow_mut().status(status);
         let log = self.log(slot);
-        if !(OK..=ERROR).contains(&status) {
-            return Err(fail(format!(
-                "{f:?} in {st:?} returned {status} (fmi2Fatal means a caught panic); log:\n{log}"
-            )));
-        }
-        let expect = match st {
-            None => Expect::Error,
-            Some(s) if !allowed(f, s) => Expect::Error,
-            _ => expect,
-        };
-        let ok = match expect {
-            Expect::Any => true,
-            Expect::Error => status == ERROR,
-            Expect::Success => status <= WARNING,
-            Expect::Refused => status > WARNING,
-        };
-        if !ok {
-            return Err(fail(format!(
-                "{f:?} in {st:?}: expected {expect:?}, got status {status}; log:\n{log}"
-            )));
-        }
-        if let (Some(_), Some(i)) = (st, self.slots.get_mut(slot).and_then(Option::as_mut)) {
+        let allows = st.is_some_and(|s| allowed(f, s));
+        check_status(f, st, allows, status, expect, &log)?;
+        if let (Some(st), Some(i)) = (st, self.slots.get_mut(slot).and_then(Option::as_mut)) {
             if status == ERROR {
-                if let Some(s) = &i.sink {
-                    if s.count == 0 {
-                        return Err(fail(format!(
-                            "{f:?} in {st:?} returned fmi2Error without logging a reason"
-                        )));
-                    }
-                }
+                error_logged(f, st, &i.sink)?;
                 i.st = St::Error;
             }
         }
@@ -691,11 +546,11 @@ impl<'e> World<'e> {
     }
 
     fn n_of(&self, slot: Slot) -> usize {
-        self.env.ns[slot.min(1)]
+        self.env.res.ns[slot.min(1)]
     }
 
     fn table(&self, slot: Slot) -> &'e Table {
-        &self.env.tables[slot.min(1)]
+        &self.env.res.tables[slot.min(1)]
     }
 
     fn run(&mut self, op: &Op) -> R {
@@ -791,108 +646,14 @@ impl<'e> World<'e> {
             self.free(slot)?;
         }
         self.begin(F::Instantiate, NULL_SLOT);
-        let env = self.env;
-        let k = slot;
         let mut sink = Sink::new();
-        let good_cb = Callbacks {
-            logger: Some(env.logger),
-            allocate_memory: None,
-            free_memory: None,
-            step_finished: None,
-            component_environment: &mut *sink as *mut Sink as *mut std::ffi::c_void,
-        };
-        let no_logger = Callbacks {
-            logger: None,
-            ..good_cb
-        };
-        let name_ok = c"fuzz %s%n%d";
-        let (mut name, mut ty, mut guid, mut uri, mut cb): (
-            *const c_char,
-            c_int,
-            *const c_char,
-            *const c_char,
-            *const Callbacks,
-        ) = (
-            name_ok.as_ptr(),
-            CO_SIMULATION,
-            env.guids[k].as_ptr(),
-            env.uris[k].as_ptr(),
-            &good_cb,
-        );
-        // None: either outcome is acceptable; Some(b): success must be b.
-        let mut must: Option<bool> = Some(true);
-        let mut has_logger = true;
-        let variant = if variant < VALID_BELOW {
-            0
-        } else {
-            18 + (variant - VALID_BELOW) % 14
-        };
-        match variant {
-            0..=17 => {}
-            18 => (name, must) = (null(), Some(false)),
-            19 => (name, must) = (c"".as_ptr(), None),
-            // a Model Exchange instance is valid; this fuzzer models the Co-Simulation machine,
-            // so it is freed at once (tests/robust_fuzz_me.rs fuzzes the Model Exchange one)
-            20 => (ty, must) = (MODEL_EXCHANGE, Some(true)),
-            21 => (ty, must) = (7, Some(false)),
-            22 => (guid, must) = (env.guids[1 - k].as_ptr(), Some(false)),
-            23 => (guid, must) = (null(), Some(false)),
-            24 => (uri, must) = (null(), None),
-            25 => (uri, must) = (env.missing_uri.as_ptr(), Some(false)),
-            26 => (uri, must) = (c"http://example.com/resources".as_ptr(), Some(false)),
-            27 => (cb, must, has_logger) = (null(), None, false),
-            28 => (cb, must, has_logger) = (&no_logger, None, false),
-            29 => {
-                (uri, guid, must) = (
-                    env.absurd_uri.as_ptr(),
-                    env.absurd_guid.as_ptr(),
-                    Some(false),
-                )
-            }
-            30 => (uri, must) = (env.garbage_uri.as_ptr(), Some(false)),
-            _ => (uri, must) = (c"".as_ptr(), None),
-        }
-        let visible = c_int::from(flags & 1 != 0);
-        let logging_on = c_int::from(flags & 2 != 0);
-        // SAFETY: every pointer is NULL or valid for the call; the callbacks struct is copied.
-        let c = unsafe { fmi2Instantiate(name, ty, guid, uri, cb, visible, logging_on) };
-        if let Some(want) = must {
-            if c.is_null() == want {
-                let what = if want { "failed" } else { "succeeded" };
-                let msg = format!(
-                    "fmi2Instantiate variant {} {what}; log:\n{}",
-                    variant,
-                    sink.text()
-                );
-                if !c.is_null() {
-                    // SAFETY: just created.
-                    unsafe { fmi2FreeInstance(c) };
-                }
-                return Err(fail(msg));
-            }
-        }
-        if !c.is_null() && has_logger && sink.count > 0 && sink.worst > WARNING {
-            let msg = format!(
-                "fmi2Instantiate succeeded but logged an error:\n{}",
-                sink.text()
-            );
-            // SAFETY: just created.
-            unsafe { fmi2FreeInstance(c) };
-            return Err(fail(msg));
-        }
-        if c.is_null() && has_logger && sink.count == 0 {
-            return Err(fail(format!(
-                "fmi2Instantiate variant {} returned NULL without logging why",
-                variant
-            )));
-        }
-        if !c.is_null() && ty == MODEL_EXCHANGE {
-            // SAFETY: just created.
-            unsafe { fmi2FreeInstance(c) };
-            return Ok(());
-        }
+        // a Model Exchange instance (a valid variant) is freed at once: tests/robust_fuzz_me.rs
+        // fuzzes the Model Exchange machine
+        let (c, has_logger) =
+            self.env
+                .res
+                .instantiate(slot, CO_SIMULATION, variant, flags, &mut sink)?;
         if !c.is_null() {
-            sink.clear();
             self.slots[slot] = Some(Inst {
                 c,
                 st: St::Instantiated,
@@ -906,7 +667,6 @@ impl<'e> World<'e> {
         Ok(())
     }
 
-    /// Frees the instance in `slot` (its FMU states first), or calls fmi2FreeInstance(NULL).
     fn free(&mut self, slot: Slot) -> R {
         for which in 0..STATE_SLOTS {
             let live = self
@@ -927,56 +687,13 @@ impl<'e> World<'e> {
 
     fn debug(&mut self, slot: Slot, on: bool, cats: u8) -> R {
         let (c, st) = self.begin(F::SetDebugLogging, slot);
-        let valid = [c"logStatusError".as_ptr(), c"logCalls".as_ptr()];
-        let bogus = [c"no such category %s%n%x".as_ptr()];
-        let with_null = [c"logAll".as_ptr(), null()];
-        let cats = if cats < VALID_BELOW {
-            cats % 2
-        } else {
-            2 + (cats - VALID_BELOW) % 4
-        };
-        let (n, p, expect): (usize, *const *const c_char, Expect) = match cats {
-            0 => (0, null(), Expect::Success),
-            1 => (2, valid.as_ptr(), Expect::Success),
-            2 => (1, bogus.as_ptr(), Expect::Any),
-            3 => (2, null(), Expect::Error),
-            4 => (2, with_null.as_ptr(), Expect::Any),
-            _ => (0, valid.as_ptr(), Expect::Success),
-        };
-        // SAFETY: `p` is NULL or points at `n` valid entries (NULL or C strings).
-        let s = unsafe { fmi2SetDebugLogging(c, c_int::from(on), n, p) };
+        let (s, expect) = set_debug_logging(c, on, cats);
         self.end(F::SetDebugLogging, slot, st, s, expect)
     }
 
     fn setup(&mut self, slot: Slot, tol: u8, start: u8, stop_def: bool, stop: u8) -> R {
         let (c, st) = self.begin(F::SetupExperiment, slot);
-        let times = [0.0, 0.0, 1.5, -3.0, f64::NAN, f64::INFINITY, 1e300, -0.0];
-        let t0 = if start < VALID_BELOW {
-            [0.0, 0.0, 0.0, 1.5, -3.0, -0.0][start as usize % 6]
-        } else {
-            times[start as usize % times.len()]
-        };
-        let t1 = match stop {
-            0..VALID_BELOW => t0 + 2.0,
-            200..=209 => t0 - 1.0,
-            210..=219 => f64::NAN,
-            _ => times[stop as usize % times.len()],
-        };
-        let (tol_def, tol_v) = match tol {
-            0..=99 => (0, 0.0),
-            100..VALID_BELOW => (1, 1e-6),
-            200..=227 => (1, f64::NAN),
-            _ => (1, -1.0),
-        };
-        let stop_ok = !stop_def || (t1.is_finite() && t1 >= t0);
-        let tol_ok = tol_def == 0 || tol_v.is_finite();
-        let expect = if t0.is_finite() && stop_ok && tol_ok {
-            Expect::Success
-        } else {
-            Expect::Error
-        };
-        // SAFETY: c is NULL or live.
-        let s = unsafe { fmi2SetupExperiment(c, tol_def, tol_v, t0, c_int::from(stop_def), t1) };
+        let (s, expect, t0) = setup_experiment(c, tol, start, stop_def, stop);
         self.end(F::SetupExperiment, slot, st, s, expect)?;
         if s <= WARNING {
             if let Some(i) = self.inst(slot) {
@@ -1080,273 +797,29 @@ impl<'e> World<'e> {
     }
 
     /// Value references of type `ty` (0 Real, 1 Integer, 2 Boolean, 3 String) in `slot`'s table.
-    fn vrs_of(&self, slot: Slot, ty: u8) -> Vec<u32> {
-        let want = match ty {
-            0 => Some(VarType::Real),
-            1 => Some(VarType::Integer),
-            2 => Some(VarType::Boolean),
-            _ => None,
-        };
-        self.table(slot)
-            .iter()
-            .filter(|v| Some(v.family.ty) == want)
-            .map(|v| v.vr)
-            .collect()
-    }
-
     fn get(&mut self, slot: Slot, ty: u8, sel: u8, pick: u16) -> R {
-        let f = [F::GetReal, F::GetInteger, F::GetBoolean, F::GetString][ty as usize];
+        let f = [F::GetReal, F::GetInteger, F::GetBoolean, F::GetString][getter(ty)];
         let (c, st) = self.begin(f, slot);
-        let table = self.table(slot);
-        let count = table.len() as u32;
-        let own = self.vrs_of(slot, ty);
-        let other = self.vrs_of(slot, if ty == 0 { 1 } else { 0 });
-        let one = |v: &[u32]| v.get(pick as usize % v.len().max(1)).copied();
-        // (value references, NULL vr array, NULL value array, expectation)
-        let sel = if sel < VALID_BELOW {
-            sel % 2
-        } else {
-            2 + (sel - VALID_BELOW) % 8
-        };
-        let (vrs, null_vr, null_val, expect): (Vec<u32>, bool, bool, Expect) = match sel {
-            0 => match one(&own) {
-                Some(v) => (vec![v], false, false, Expect::Any),
-                None => (vec![0], false, false, Expect::Error),
-            },
-            // every variable of the type but the calculated parameters (h_stable costs a
-            // stability analysis of milliseconds after each restore; read singly above)
-            1 if !own.is_empty() => (
-                own.iter()
-                    .copied()
-                    .filter(|&vr| {
-                        table
-                            .by_vr(vr)
-                            .is_ok_and(|v| v.family.causality != Causality::CalculatedParameter)
-                    })
-                    .collect(),
-                false,
-                false,
-                Expect::Any,
-            ),
-            1 | 2 => (
-                vec![count + u32::from(pick % 10)],
-                false,
-                false,
-                Expect::Error,
-            ),
-            3 => (vec![u32::MAX], false, false, Expect::Error),
-            4 => (vec![], false, false, Expect::Any),
-            5 => (vec![], true, true, Expect::Any),
-            6 => (vec![one(&own).unwrap_or(0)], true, false, Expect::Error),
-            7 => (vec![one(&own).unwrap_or(0)], false, true, Expect::Error),
-            8 => (vec![one(&other).unwrap_or(0)], false, false, Expect::Error),
-            _ => (
-                vec![one(&own).unwrap_or(0), count + 3],
-                false,
-                false,
-                Expect::Error,
-            ),
-        };
-        let nvr = if sel == 5 { 0 } else { vrs.len() };
-        let vr_p = if null_vr { null() } else { vrs.as_ptr() };
-        let mut reals = vec![f64::NAN; vrs.len()];
-        let mut ints: Vec<c_int> = vec![-7; vrs.len()];
-        let mut strs: Vec<*const c_char> = vec![null(); vrs.len()];
-        // SAFETY: each array is NULL or holds nvr entries.
-        let s = unsafe {
-            match ty {
-                0 => fmi2GetReal(
-                    c,
-                    vr_p,
-                    nvr,
-                    if null_val {
-                        null_mut()
-                    } else {
-                        reals.as_mut_ptr()
-                    },
-                ),
-                1 => fmi2GetInteger(
-                    c,
-                    vr_p,
-                    nvr,
-                    if null_val {
-                        null_mut()
-                    } else {
-                        ints.as_mut_ptr()
-                    },
-                ),
-                2 => fmi2GetBoolean(
-                    c,
-                    vr_p,
-                    nvr,
-                    if null_val {
-                        null_mut()
-                    } else {
-                        ints.as_mut_ptr()
-                    },
-                ),
-                _ => fmi2GetString(
-                    c,
-                    vr_p,
-                    nvr,
-                    if null_val {
-                        null_mut()
-                    } else {
-                        strs.as_mut_ptr()
-                    },
-                ),
-            }
-        };
-        self.end(f, slot, st, s, expect)?;
-        if s > WARNING || vrs.is_empty() || null_val || null_vr {
-            return Ok(());
-        }
-        for (k, &vr) in vrs.iter().enumerate() {
-            let v = table.by_vr(vr).expect("valid vr");
-            let name = v.name();
-            match ty {
-                // only an input may read non-finite (as set), and not in the Error state,
-                // where every getter reads the last good state
-                0 if (v.family.causality != Causality::Input || st == Some(St::Error))
-                    && !reals[k].is_finite() =>
-                {
-                    return Err(fail(format!(
-                        "fmi2GetReal: {name} = {} in {st:?}",
-                        reals[k]
-                    )))
-                }
-                1 if ints[k] != self.n_of(slot) as c_int => {
-                    return Err(fail(format!("fmi2GetInteger: {name} = {}", ints[k])))
-                }
-                2 if !(ints[k] == 0 || ints[k] == 1) => {
-                    return Err(fail(format!("fmi2GetBoolean: {name} = {}", ints[k])))
-                }
-                3 if strs[k].is_null() => {
-                    return Err(fail(format!("fmi2GetString: {name} is NULL")))
-                }
-                _ => {}
-            }
-        }
-        Ok(())
+        let read = Read::call(c, self.table(slot), ty, sel, pick);
+        self.end(f, slot, st, read.status, read.expect)?;
+        read.check(self.table(slot), self.n_of(slot), st == Some(St::Error))
     }
 
     fn set(&mut self, slot: Slot, ty: u8, target: u8, value: u8, pick: u16) -> R {
-        let f = [F::SetReal, F::SetInteger, F::SetBoolean, F::SetString][ty as usize];
+        let f = [F::SetReal, F::SetInteger, F::SetBoolean, F::SetString][getter(ty)];
         let (c, st) = self.begin(f, slot);
-        let table = self.table(slot);
-        let count = table.len() as u32;
-        let pick_of = |pred: &dyn Fn(&sstruct::variables::Variable) -> bool| {
-            let v: Vec<u32> = table.iter().filter(|v| pred(v)).map(|v| v.vr).collect();
-            v[pick as usize % v.len()]
-        };
-        let fam_is =
-            |name: &'static str| move |v: &sstruct::variables::Variable| v.family.name == name;
-        // valid targets most of the time (inputs, then parameters); hostile ones with NULLs
-        let (target, nulls) = match target {
-            0..170 => (target % 2, 3),
-            170..210 => (2, 3),
-            _ => {
-                let h = target - 210;
-                (3 + h % 7, (h / 7) % 4)
-            }
-        };
-        let vr = match target {
-            0 => pick_of(&fam_is("T_r")),
-            1 => pick_of(&fam_is("M_r")),
-            2 => match ty {
-                2 => pick_of(&|v| v.family.ty == VarType::Boolean),
-                _ => pick_of(&|v| {
-                    v.family.causality == Causality::Parameter
-                        && v.family.variability != Variability::Constant
-                        && v.family.ty == VarType::Real
-                }),
-            },
-            3 => pick_of(&|v| v.family.causality == Causality::Output),
-            4 => pick_of(&|v| v.family.causality == Causality::CalculatedParameter),
-            5 => pick_of(&|v| v.family.causality == Causality::Independent),
-            6 => pick_of(&fam_is("N")),
-            _ => count + u32::from(pick % 7),
-        };
-        let reals = [
-            0.5,
-            1.0,
-            f64::NAN,
-            f64::INFINITY,
-            -1.0,
-            0.0,
-            1e300,
-            1e9,
-            1e-300,
-            -0.0,
-            2e-6,
-            -f64::INFINITY,
-        ];
-        let x = if value < VALID_BELOW {
-            [0.5, 1.0, -0.3, 0.0, 2.0, 1e-5, 1e8, -1e8][value as usize % 8]
-        } else {
-            reals[value as usize % reals.len()]
-        };
-        let int_v: c_int = [0, 1, 2, -1, 6, c_int::MAX][value as usize % 6];
-        let (null_vr, null_val, nvr) = match nulls {
-            0 => (true, false, 1),
-            1 => (false, true, 1),
-            2 => (false, false, 0),
-            _ => (false, false, 1),
-        };
-        // the model's verdict for the one variable
-        let vt = table.by_vr(vr).ok().map(|v| v.family.ty);
-        let ty_ok = match ty {
-            0 => vt == Some(VarType::Real),
-            1 => vt == Some(VarType::Integer),
-            2 => vt == Some(VarType::Boolean),
-            _ => false,
-        };
-        let expect = if nvr == 0 {
-            Expect::Any
-        } else if null_vr || null_val || !ty_ok {
-            Expect::Error
-        } else {
-            match st.and_then(|s| set_rule(table, vr, s)) {
-                None => Expect::Error,
-                Some(SetRule::Input) if x.is_finite() => Expect::Success,
-                Some(SetRule::Input) => Expect::Any,
-                // any non-zero int is fmi2True, as in C (see robust_params)
-                Some(SetRule::Boolean) => Expect::Success,
-                Some(SetRule::Real(rule)) => match rule.check(String::new(), x) {
-                    Ok(()) => Expect::Success,
-                    Err(_) => Expect::Error,
-                },
-            }
-        };
-        let vrs = [vr];
-        let vr_p = if null_vr { null() } else { vrs.as_ptr() };
-        let cstr = c"text";
-        let strs = [if value % 2 == 0 {
-            cstr.as_ptr()
-        } else {
-            null()
-        }];
-        // SAFETY: each array is NULL or holds one entry.
-        let s = unsafe {
-            match ty {
-                0 => fmi2SetReal(c, vr_p, nvr, if null_val { null() } else { &x }),
-                1 => fmi2SetInteger(c, vr_p, nvr, if null_val { null() } else { &int_v }),
-                2 => fmi2SetBoolean(c, vr_p, nvr, if null_val { null() } else { &int_v }),
-                _ => fmi2SetString(c, vr_p, nvr, if null_val { null() } else { strs.as_ptr() }),
-            }
-        };
-        self.end(f, slot, st, s, expect)?;
+        let params = st.map(|s| matches!(s, St::Instantiated | St::InitializationMode));
+        let w = Write::call(c, self.table(slot), (ty, target, value, pick), params);
+        self.end(f, slot, st, w.status, w.expect)?;
         // an accepted input reads back as written
-        if s <= WARNING && ty == 0 && nvr == 1 && !null_vr && !null_val {
-            if let Some(SetRule::Input) = st.and_then(|s| set_rule(table, vr, s)) {
-                let mut back = 0.0;
-                let (c2, st2) = self.begin(F::GetReal, slot);
-                // SAFETY: one value reference, one value.
-                let g = unsafe { fmi2GetReal(c2, &vr, 1, &mut back) };
-                self.end(F::GetReal, slot, st2, g, Expect::Any)?;
-                if g <= WARNING && back.to_bits() != x.to_bits() && !(x.is_nan() && back.is_nan()) {
-                    return Err(fail(format!("input vr {vr} set to {x}, reads {back}")));
-                }
+        if let Some((vr, x)) = w.input {
+            let mut back = 0.0;
+            let (c2, st2) = self.begin(F::GetReal, slot);
+            // SAFETY: one value reference, one value.
+            let g = unsafe { fmi2GetReal(c2, &vr, 1, &mut back) };
+            self.end(F::GetReal, slot, st2, g, Expect::Any)?;
+            if g <= WARNING && back.to_bits() != x.to_bits() && !(x.is_nan() && back.is_nan()) {
+                return Err(fail(format!("input vr {vr} set to {x}, reads {back}")));
             }
         }
         Ok(())
@@ -1500,52 +973,12 @@ impl<'e> World<'e> {
         } else {
             Some(&self.blobs[blob as usize % self.blobs.len()])
         };
-        let (mut bytes, meta) = match chosen {
+        let (bytes, meta) = match chosen {
             Some(b) => (b.bytes.clone(), Some((b.n, b.st, b.time))),
             None => (Vec::new(), None),
         };
-        let mut valid = meta.is_some_and(|(bn, _, _)| bn == n);
-        let mut null_bytes = false;
-        let p = pos as usize;
-        let mutation = if mutation < 180 {
-            0
-        } else {
-            3 + (mutation - 180) % 5
-        };
-        match mutation {
-            0 => {}
-            3 if !bytes.is_empty() => {
-                let cut = p % bytes.len();
-                bytes.truncate(cut);
-                valid = false;
-            }
-            4 if !bytes.is_empty() => {
-                let bit = p % (bytes.len() * 8);
-                bytes[bit / 8] ^= 1 << (bit % 8);
-                valid = false;
-            }
-            5 => {
-                bytes.push((p & 0xff) as u8);
-                valid = false;
-            }
-            6 => {
-                null_bytes = true;
-                valid = false;
-            }
-            _ => {
-                // random bytes (a cheap xorshift stream from `pos`)
-                let mut x = u64::from(pos) | 1;
-                bytes = (0..(p % 300))
-                    .map(|_| {
-                        x ^= x << 13;
-                        x ^= x >> 7;
-                        x ^= x << 17;
-                        x as u8
-                    })
-                    .collect();
-                valid = false;
-            }
-        }
+        let (bytes, unchanged, null_bytes) = mutate(bytes, mutation, pos);
+        let valid = unchanged && meta.is_some_and(|(bn, _, _)| bn == n);
         let mut ptr = self.inst(slot).map_or(null_mut(), |i| i.states[into].ptr);
         let before = ptr;
         let bp = if null_bytes {
@@ -1803,131 +1236,41 @@ impl<'e> World<'e> {
 // ---------------------------------------------------------------------------------------------
 // The test
 
-static DONE: AtomicU64 = AtomicU64::new(0);
-static CURRENT: Mutex<Option<Vec<Op>>> = Mutex::new(None);
+struct CsFuzzer(Env);
 
-fn watchdog(limit: Duration) {
-    std::thread::spawn(move || {
-        let start = Instant::now();
-        let mut last = (0, Instant::now());
-        loop {
-            std::thread::sleep(Duration::from_secs(5));
-            let done = DONE.load(Ordering::Relaxed);
-            if done != last.0 {
-                last = (done, Instant::now());
-            }
-            if done == u64::MAX {
-                return;
-            }
-            // one sequence of at most 48 short calls taking 60 s is a hang
-            if last.1.elapsed() > Duration::from_secs(60) || start.elapsed() > limit {
-                let seq = CURRENT
-                    .lock()
-                    .map(|g| format!("{:#?}", *g))
-                    .unwrap_or_default();
-                let _ = writeln!(
-                    std::io::stderr(),
-                    "robust_fuzz: a call hangs (or the run exceeds {limit:?}) after {done} \
-                     sequences; the running sequence:\n{seq}"
-                );
-                std::process::abort();
-            }
-        }
-    });
+impl Fuzzer for CsFuzzer {
+    type F = F;
+    type S = St;
+    type Op = Op;
+    type W<'a> = World<'a>;
+    const NAME: &'static str = "robust_fuzz";
+    const FUNCS: &'static [F] = &ALL_F;
+    const STATES: &'static [St] = &STATES;
+    fn stateless(f: F) -> bool {
+        f.stateless()
+    }
+    fn kind(op: &Op) -> &'static str {
+        op.kind()
+    }
+    fn op() -> impl Strategy<Value = Op> {
+        op()
+    }
+    fn world<'a>(&'a self, stats: &'a RefCell<Stats<F, St>>) -> World<'a> {
+        World::new(&self.0, stats)
+    }
+}
+
+impl Sequence for World<'_> {
+    type Op = Op;
+    fn run(&mut self, op: &Op) -> R {
+        World::run(self, op)
+    }
+    fn cleanup(&mut self) -> R {
+        World::cleanup(self)
+    }
 }
 
 #[test]
 fn random_call_sequences_keep_every_invariant() {
-    let cases: u32 = std::env::var("ROBUST_FUZZ_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        // 100 000 in the release build the test command runs; a debug build (iteration) is some
-        // 30 times slower, so it runs a smoke-sized sample unless asked for more
-        .unwrap_or(if cfg!(debug_assertions) {
-            3_000
-        } else {
-            100_000
-        });
-    let env = Env::new();
-    let stats = RefCell::new(Stats::default());
-    watchdog(Duration::from_secs(900));
-    let mut runner = seeded::runner(Config {
-        cases,
-        failure_persistence: None,
-        max_shrink_iters: 2000,
-        ..Config::default()
-    });
-    let start = Instant::now();
-    let result = runner.run(&proptest::collection::vec(op(), 1..36), |seq| {
-        if let Ok(mut g) = CURRENT.lock() {
-            *g = Some(seq.clone());
-        }
-        let mut world = World::new(&env, &stats);
-        let mut r = Ok(());
-        for (k, op) in seq.iter().enumerate() {
-            let t = Instant::now();
-            r = world
-                .run(op)
-                .map_err(|e| fail(format!("op {k} {op:?}: {e}")));
-            let name: &'static str = op.kind();
-            *stats.borrow_mut().time.entry(name).or_default() += t.elapsed();
-            if r.is_err() {
-                break;
-            }
-        }
-        let cleaned = world.cleanup();
-        DONE.fetch_add(1, Ordering::Relaxed);
-        r.and(cleaned)
-    });
-    let elapsed = start.elapsed();
-    DONE.store(u64::MAX, Ordering::Relaxed);
-    let stats = stats.into_inner();
-    let mut err = std::io::stderr();
-    let _ = writeln!(
-        err,
-        "robust_fuzz: {cases} sequences (seed {}), {} fmi2 calls in {:.1} s (statuses \
-         OK/Warning/Discard/Error: {:?})",
-        seeded::seed(),
-        stats.calls,
-        elapsed.as_secs_f64(),
-        &stats.statuses[..4]
-    );
-    let mut by_time: Vec<_> = stats.time.iter().collect();
-    by_time.sort_by(|a, b| b.1.cmp(a.1));
-    let _ = writeln!(
-        err,
-        "robust_fuzz: time by operation: {:?}",
-        &by_time[..by_time.len().min(6)]
-    );
-    if let Err(e) = result {
-        panic!("{e}");
-    }
-    // every function was called in every state (and, with an instance argument, on NULL)
-    let mut missing = Vec::new();
-    for f in ALL_F {
-        if f.stateless() {
-            if !stats.coverage.contains_key(&(f, None)) {
-                missing.push(format!("{f:?}"));
-            }
-            continue;
-        }
-        for st in STATES.map(Some).into_iter().chain([None]) {
-            if !stats.coverage.contains_key(&(f, st)) {
-                missing.push(format!("{f:?} in {st:?}"));
-            }
-        }
-    }
-    let _ = writeln!(
-        err,
-        "robust_fuzz: {} (function, state) pairs exercised, {} missing",
-        stats.coverage.len(),
-        missing.len()
-    );
-    if !missing.is_empty() {
-        let _ = writeln!(err, "robust_fuzz: not exercised: {missing:?}");
-    }
-    assert!(
-        missing.is_empty() || cases < 50_000,
-        "never exercised: {missing:?}"
-    );
+    run(&CsFuzzer(Env::new()));
 }

@@ -1,4 +1,5 @@
-//! Shared by the `tests/robust_*.rs` tests (issue 6): the FMI 2.0 Co-Simulation C ABI declared
+//! Shared by the `tests/robust_*.rs` tests (issue 6): the FMI 2.0 C ABI (Co-Simulation and Model
+//! Exchange) declared
 //! from the standard header `fmi2FunctionTypes.h` (so the tests call exactly what a C importer
 //! calls, resolved by symbol name from the library), a real printf-style C logger, an unpacked
 //! FMU directory, and helpers to compile and run the C test programs.
@@ -61,6 +62,18 @@ pub struct Callbacks {
     pub free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
     pub step_finished: Option<unsafe extern "C" fn(*mut c_void, Status)>,
     pub component_environment: *mut c_void,
+}
+
+/// `fmi2EventInfo`, what `fmi2NewDiscreteStates` reports (every flag an `fmi2Boolean`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: c_int,
+    pub terminate_simulation: c_int,
+    pub nominals_of_continuous_states_changed: c_int,
+    pub values_of_continuous_states_changed: c_int,
+    pub next_event_time_defined: c_int,
+    pub next_event_time: f64,
 }
 
 extern "C" {
@@ -158,6 +171,26 @@ extern "C" {
     pub fn fmi2GetIntegerStatus(c: Component, kind: c_int, value: *mut c_int) -> Status;
     pub fn fmi2GetBooleanStatus(c: Component, kind: c_int, value: *mut c_int) -> Status;
     pub fn fmi2GetStringStatus(c: Component, kind: c_int, value: *mut *const c_char) -> Status;
+    // Model Exchange
+    pub fn fmi2EnterEventMode(c: Component) -> Status;
+    pub fn fmi2NewDiscreteStates(c: Component, event_info: *mut EventInfo) -> Status;
+    pub fn fmi2EnterContinuousTimeMode(c: Component) -> Status;
+    pub fn fmi2CompletedIntegratorStep(
+        c: Component,
+        no_set_prior: c_int,
+        enter_event_mode: *mut c_int,
+        terminate_simulation: *mut c_int,
+    ) -> Status;
+    pub fn fmi2SetTime(c: Component, time: f64) -> Status;
+    pub fn fmi2SetContinuousStates(c: Component, x: *const f64, nx: usize) -> Status;
+    pub fn fmi2GetDerivatives(c: Component, derivatives: *mut f64, nx: usize) -> Status;
+    pub fn fmi2GetEventIndicators(c: Component, indicators: *mut f64, ni: usize) -> Status;
+    pub fn fmi2GetContinuousStates(c: Component, x: *mut f64, nx: usize) -> Status;
+    pub fn fmi2GetNominalsOfContinuousStates(
+        c: Component,
+        x_nominal: *mut f64,
+        nx: usize,
+    ) -> Status;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -395,8 +428,18 @@ impl Fmu {
         Fmu::in_dir(name, n, dir)
     }
 
-    /// Instantiates with the resources of `dir`.
+    /// Instantiates a Model Exchange instance for `n` links (resources written for `n`).
+    pub fn model_exchange(name: &str, n: usize) -> Fmu {
+        Fmu::of_type(name, n, unpacked_fmu(name, n), MODEL_EXCHANGE)
+    }
+
+    /// Instantiates a Co-Simulation instance with the resources of `dir`.
     pub fn in_dir(name: &str, n: usize, dir: PathBuf) -> Fmu {
+        Fmu::of_type(name, n, dir, CO_SIMULATION)
+    }
+
+    /// Instantiates interface `fmu_type` with the resources of `dir`.
+    pub fn of_type(name: &str, n: usize, dir: PathBuf, fmu_type: c_int) -> Fmu {
         let mut sink = Sink::new();
         let cb = callbacks(&mut sink);
         let iname = CString::new(name).unwrap();
@@ -405,7 +448,7 @@ impl Fmu {
         let c = unsafe {
             fmi2Instantiate(
                 iname.as_ptr(),
-                CO_SIMULATION,
+                fmu_type,
                 guid(n).as_ptr(),
                 resource_uri(&dir).as_ptr(),
                 &cb,
