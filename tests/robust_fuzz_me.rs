@@ -42,7 +42,7 @@ use fuzz::*;
 use proptest::prelude::*;
 use sstruct::variables::Table;
 use std::cell::RefCell;
-use std::ffi::{c_char, c_int, CStr};
+use std::ffi::{c_char, c_int};
 use std::ptr::{null, null_mut};
 
 // ---------------------------------------------------------------------------------------------
@@ -803,20 +803,9 @@ impl<'e> MeWorld<'e> {
     }
 
     fn platform(&mut self) -> R {
-        for (f, want) in [(F::GetTypesPlatform, "default"), (F::GetVersion, "2.0")] {
+        for f in [F::GetTypesPlatform, F::GetVersion] {
             self.begin(f, NULL_SLOT);
-            // SAFETY: no arguments; the result is a static C string.
-            let p = unsafe {
-                if f == F::GetVersion {
-                    fmi2GetVersion()
-                } else {
-                    fmi2GetTypesPlatform()
-                }
-            };
-            // SAFETY: checked non-NULL, NUL-terminated per the standard.
-            if p.is_null() || unsafe { CStr::from_ptr(p) }.to_str() != Ok(want) {
-                return Err(fail(format!("{f:?} did not return \"{want}\"")));
-            }
+            platform_string(f == F::GetVersion)?;
         }
         Ok(())
     }
@@ -1203,31 +1192,10 @@ impl<'e> MeWorld<'e> {
 
     fn dir_der(&mut self, slot: Slot, null_all: bool) -> R {
         let (c, st) = self.begin(F::GetDirectionalDerivative, slot);
-        let t = self.table(slot);
-        let unknown = [t.by_name("y_tip").unwrap().vr];
-        let known = [t.by_name("T_r").unwrap().vr];
-        let dv = [1.0];
-        let mut out = [f64::NAN];
-        // SAFETY: arrays NULL or of length 1.
-        let s = unsafe {
-            if null_all {
-                fmi2GetDirectionalDerivative(c, null(), 1, null(), 1, null(), null_mut())
-            } else {
-                fmi2GetDirectionalDerivative(
-                    c,
-                    unknown.as_ptr(),
-                    1,
-                    known.as_ptr(),
-                    1,
-                    dv.as_ptr(),
-                    out.as_mut_ptr(),
-                )
-            }
-        };
-        let expect = if null_all { Expect::Error } else { Expect::Any };
+        let (s, expect, d) = directional_derivative(c, self.table(slot), null_all);
         self.end(F::GetDirectionalDerivative, slot, st, s, expect)?;
-        if s <= WARNING && !null_all && !out[0].is_finite() {
-            return Err(fail(format!("directional derivative {}", out[0])));
+        if s <= WARNING && !d.is_finite() {
+            return Err(fail(format!("directional derivative {d}")));
         }
         Ok(())
     }

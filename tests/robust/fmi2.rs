@@ -1,6 +1,5 @@
 //! Shared by the `tests/robust_*.rs` tests (issue 6): the FMI 2.0 C ABI (Co-Simulation and Model
-//! Exchange) declared
-//! from the standard header `fmi2FunctionTypes.h` (so the tests call exactly what a C importer
+//! Exchange) declared from the standard header `fmi2FunctionTypes.h` (so the tests call exactly what a C importer
 //! calls, resolved by symbol name from the library), a real printf-style C logger, an unpacked
 //! FMU directory, and helpers to compile and run the C test programs.
 //!

@@ -908,3 +908,55 @@ pub fn serialized(c: Component, s: FmuState) -> Vec<u8> {
         b
     }
 }
+
+/// `fmi2GetTypesPlatform` (`for_version` false) or `fmi2GetVersion`: "default" and "2.0".
+pub fn platform_string(for_version: bool) -> R {
+    let want = if for_version { "2.0" } else { "default" };
+    // SAFETY: no arguments; the result is a static C string.
+    let p = unsafe {
+        if for_version {
+            fmi2GetVersion()
+        } else {
+            fmi2GetTypesPlatform()
+        }
+    };
+    // SAFETY: checked non-NULL, NUL-terminated per the standard.
+    if p.is_null() || unsafe { std::ffi::CStr::from_ptr(p) }.to_str() != Ok(want) {
+        return Err(fail(format!(
+            "{} did not return \"{want}\"",
+            if for_version {
+                "fmi2GetVersion"
+            } else {
+                "fmi2GetTypesPlatform"
+            }
+        )));
+    }
+    Ok(())
+}
+
+/// `fmi2GetDirectionalDerivative` of `y_tip` by `T_r` (or with every array NULL); the status,
+/// what it must be, and the value read.
+pub fn directional_derivative(c: Component, t: &Table, null_all: bool) -> (Status, Expect, f64) {
+    let unknown = [t.by_name("y_tip").unwrap().vr];
+    let known = [t.by_name("T_r").unwrap().vr];
+    let dv = [1.0];
+    let mut out = [f64::NAN];
+    // SAFETY: arrays NULL or of length 1.
+    let s = unsafe {
+        if null_all {
+            fmi2GetDirectionalDerivative(c, null(), 1, null(), 1, null(), null_mut())
+        } else {
+            fmi2GetDirectionalDerivative(
+                c,
+                unknown.as_ptr(),
+                1,
+                known.as_ptr(),
+                1,
+                dv.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        }
+    };
+    let expect = if null_all { Expect::Error } else { Expect::Any };
+    (s, expect, if null_all { 0.0 } else { out[0] })
+}
