@@ -291,3 +291,105 @@ fn an_fmu_state_of_one_interface_is_refused_by_the_other() {
         fmi2FreeFMUstate(me.c, &mut s);
     }
 }
+
+#[test]
+fn the_directional_derivative_matches_central_differences_of_get_derivatives() {
+    // J v through fmi2GetDirectionalDerivative, every derivative as unknown and every state
+    // and T_r as knowns, against (f(x + h v) − f(x − h v))/2h through fmi2GetDerivatives at a
+    // state of the rig's run with the cable taut (mode frozen between the two evaluations:
+    // both are at states of the same mode); h as in tests/model_jacobian.rs
+    let f = rig(false);
+    let p = Params {
+        impactor: true,
+        ..Params::defaults(6)
+    };
+    let mut sim = Simulation::new(p, Loads::default(), 0.0).unwrap();
+    sim.advance_to(0.26).unwrap();
+    let m = continuous_state_count(6);
+    let x = sim.state()[..m].to_vec();
+    unsafe {
+        fmi2SetContinuousStates(f.c, x.as_ptr(), m);
+        assert_eq!(fmi2EnterEventMode(f.c), fmi2OK);
+    }
+    handle_event(&f);
+    let table = &f.table;
+    let mut unknowns: Vec<(usize, u32)> = table
+        .iter()
+        .filter_map(|v| Some((sstruct::variables::derivative_index(&v, 6)?, v.vr)))
+        .collect();
+    unknowns.sort();
+    let unknowns: Vec<u32> = unknowns.into_iter().map(|(_, vr)| vr).collect();
+    // the states' value references in the state order (the table lists y_m … v_H_now, outputs
+    // of old, before p and v)
+    let mut states: Vec<(usize, u32)> = table
+        .iter()
+        .filter_map(|v| Some((sstruct::variables::state_index(&v, 6)?, v.vr)))
+        .collect();
+    states.sort();
+    let states: Vec<u32> = states.into_iter().map(|(_, vr)| vr).collect();
+    assert_eq!((unknowns.len(), states.len()), (m, m));
+    // a direction: node heights by ~3e-4 m per unit (joint angles of 3e-3 rad), the rest O(1)
+    let dir: Vec<f64> = (0..m)
+        .map(|i| {
+            let u = ((i * 7919) % 13) as f64 / 13.0 - 0.5;
+            if i <= 6 {
+                3e-4 * u
+            } else {
+                u
+            }
+        })
+        .collect();
+    let mut knowns = states.clone();
+    knowns.push(f.vr("T_r"));
+    let mut seeds = dir.clone();
+    seeds.push(0.7);
+    let mut jv = vec![f64::NAN; m];
+    unsafe {
+        assert_eq!(
+            fmi2GetDirectionalDerivative(
+                f.c,
+                unknowns.as_ptr(),
+                m,
+                knowns.as_ptr(),
+                knowns.len(),
+                seeds.as_ptr(),
+                jv.as_mut_ptr()
+            ),
+            fmi2OK,
+            "{:?}",
+            f.last()
+        );
+    }
+    let h = 1e-5;
+    let at = |s: f64| {
+        let xs: Vec<f64> = x.iter().zip(&dir).map(|(a, d)| a + s * d).collect();
+        assert_eq!(f.set_real("T_r", 0.7 * s), fmi2OK);
+        derivatives_at(&f, 0.26, &xs)
+    };
+    let (fp, fm) = (at(h), at(-h));
+    let scale = jv.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    for i in 0..m {
+        let fd = (fp[i] - fm[i]) / (2.0 * h);
+        assert!(
+            (fd - jv[i]).abs() <= 1e-6 * scale,
+            "state {i}: J v = {:e}, central difference {fd:e}",
+            jv[i]
+        );
+    }
+    // an output as unknown, or a derivative as known, is refused by name
+    let y_tip = [f.vr("y_tip")];
+    let mut out = [0.0];
+    unsafe {
+        let st = fmi2GetDirectionalDerivative(
+            f.c,
+            y_tip.as_ptr(),
+            1,
+            knowns.as_ptr(),
+            1,
+            seeds.as_ptr(),
+            out.as_mut_ptr(),
+        );
+        assert_eq!(st, fmi2Error);
+        assert!(f.last().message.contains("y_tip"), "{:?}", f.last());
+    }
+}
