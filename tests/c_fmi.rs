@@ -1,12 +1,15 @@
 //! FMI 2.0 conformance from C: the library's `fmi2*` functions checked by a C compiler against
 //! the official FMI 2.0.1 headers (`examples/c/fmi_signatures.c`), and the packaged FMU run by a
-//! minimal C importer that `dlopen`s it (`examples/c/fmi_importer.c`).
+//! minimal C importer that `dlopen`s it (`examples/c/fmi_importer.c`); the same FMU integrated
+//! through its Model Exchange interface by a C importer with a fixed-step RK4 and event location
+//! (`examples/c/me_importer.c`), against the located Rust core.
 //!
 //! The official headers are vendored verbatim in `examples/c/fmi2/` (FMPy 0.3.32's
 //! `fmpy/c-code/`, 2-clause BSD): the check then needs no Python environment. When the project
 //! venv `.venv` holds FMPy, a test checks that the vendored copies are still FMPy's.
 
 mod c_support;
+mod common;
 
 use c_support::{build, compile, compiler, field, out_dir, root, run, Lang};
 use sstruct::instance::Instance;
@@ -251,4 +254,71 @@ fn a_c_importer_runs_the_packaged_fmu() {
         field(&text, "log_messages") > 10.0,
         "the variadic logger was called"
     );
+}
+
+/// The `key a b` lines of `text` as `(a, b)`.
+fn pairs(text: &str, key: &str) -> Vec<(f64, f64)> {
+    let key = format!("{key} ");
+    text.lines()
+        .filter_map(|l| l.strip_prefix(&key))
+        .map(|rest| {
+            let mut v = rest.split(' ').map(|x| x.parse::<f64>().expect(rest));
+            (v.next().unwrap(), v.next().unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn a_c_model_exchange_importer_reproduces_the_located_core() {
+    let Some(exe) = build(
+        Lang::C,
+        "me_importer.c",
+        "me_importer",
+        false,
+        &[&include(&root().join("examples/c/fmi2"))],
+    ) else {
+        return;
+    };
+    // the packaged FMU, whose description declares only Co-Simulation: the importer needs the
+    // binary, the GUID and the value references, and takes N from the variable `N`
+    let dir = unpacked_fmu("fmu-me-importer");
+    let out = run(&exe, &[dir.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(field(&text, "failures"), 0.0, "{text}");
+    assert_eq!(field(&text, "log_errors"), 0.0, "{text}");
+    assert_eq!(field(&text, "N"), 6.0);
+    assert_eq!(
+        field(&text, "nx") as usize,
+        sstruct::integrate::exchange::continuous_state_count(6)
+    );
+    assert_eq!(
+        field(&text, "nz") as usize,
+        sstruct::integrate::exchange::event_indicator_count(6)
+    );
+    assert!(text.contains(&format!("guid {}\n", sstruct::description::guid(6))));
+    assert_eq!(field(&text, "steps"), 30_000.0, "{text}");
+    assert!((field(&text, "t_end") - 0.3).abs() < 1e-12, "{text}");
+    let events: Vec<f64> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("event "))
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(field(&text, "events") as usize, events.len());
+    let samples = pairs(&text, "y_tip");
+    assert_eq!(samples.len(), 301, "y_tip every 1 ms from 0 to 0.3 s");
+    for (k, &(t, _)) in samples.iter().enumerate() {
+        assert!((t - k as f64 * 1e-3).abs() < 1e-12, "sample {k} at t = {t}");
+    }
+
+    // the located core at the same 1 ms points: both are RK4 at 1e-5 s with the switches
+    // located (the core to rounding inside its substeps, the importer by bisection to 1e-14 s),
+    // and the located core is 2.3e-11 m from the converged solution (docs/model.md); the plain
+    // scheme is 1e-5 m off, so 1e-9 m leaves no room for a first-order error
+    let (worst, located) = common::located::difference_to_located_core(&samples);
+    assert!(worst <= 1e-9, "y_tip differs by up to {worst:e} m");
+    assert_eq!(events.len() as u64, located, "{events:?}");
+    // the cable goes taut at t = 0.225 s (drop height g 0.225²/2), and the times increase
+    assert!((events[0] - 0.225).abs() < 1e-3, "{events:?}");
+    assert!(events.windows(2).all(|w| w[0] < w[1]), "{events:?}");
+    eprintln!("C ME importer vs located core: {worst:e} m, events at {events:?}");
 }

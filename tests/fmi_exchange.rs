@@ -3,6 +3,7 @@
 //! event indicators and mode switching, refusals; and a fixed-step RK4 importer with event
 //! location written here against the FMI API alone, which must reproduce the located core.
 
+mod common;
 mod fmi_support;
 
 use fmi_support::*;
@@ -175,23 +176,13 @@ fn a_fixed_step_importer_with_event_location_reproduces_the_located_core() {
         }
     }
     // the located core, sampled at the same 1 ms points
-    let p = Params {
-        impactor: true,
-        locate_events: true,
-        ..Params::defaults(6)
-    };
-    let mut sim = Simulation::new(p, Loads::default(), 0.0).unwrap();
-    let mut worst: f64 = 0.0;
-    for (t, y) in &samples {
-        sim.advance_to(*t).unwrap();
-        worst = worst.max((sim.state()[6] - y).abs());
-    }
+    let (worst, located) = common::located::difference_to_located_core(&samples);
     // both are RK4 at 1e-5 s with the switches located: the located core is 2.3e-11 m from
     // the converged solution here (docs/model.md), and bisection to 1e-14 s moves a switch by
     // far less than that; 1e-9 m leaves room for neither to be hiding a first-order error (the
     // plain scheme is 1e-5 m off)
     assert!(worst <= 1e-9, "y_tip differs by up to {worst:e} m");
-    assert_eq!(events.len(), sim.located_events() as usize, "{events:?}");
+    assert_eq!(events.len() as u64, located, "{events:?}");
     // the cable goes taut at t = 0.225 s (drop height g 0.225²/2)
     assert!((events[0] - 0.225).abs() < 1e-3, "{events:?}");
     // the running maxima were sampled at the steps: theta_max is at least every |theta| seen
