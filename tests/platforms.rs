@@ -12,7 +12,9 @@
 //!   the paper rig (1 s, 1 ms steps) with state save/restore and serialize/deserialize from the
 //!   unzipped FMU, every output at every point bit for bit equal to the linux64 run; the C API
 //!   examples linked against `sstruct.dll` print the same numbers and error codes as against the
-//!   linux64 binary; `fmuResourceLocation` as `file:///C:/...` and `file:///Z:/...` with spaces
+//!   linux64 binary; the Model Exchange importer `examples/c/me_importer.c` (fixed-step RK4 with
+//!   located events, 0.3 s) prints the same event times and tip heights as on linux64, to the
+//!   bit; `fmuResourceLocation` as `file:///C:/...` and `file:///Z:/...` with spaces
 //!   and percent-encoded non-ASCII works, and a bad one gives a logged error and a NULL instance.
 //!
 //! Wine 8 lacks `ProcessPrng`, which Rust's standard library imports from
@@ -79,6 +81,9 @@ struct Setup {
     win_bin: PathBuf,
     importer_linux: PathBuf,
     importer_win: PathBuf,
+    /// The Model Exchange importer `examples/c/me_importer.c`, for both platforms.
+    me_importer_linux: PathBuf,
+    me_importer_win: PathBuf,
 }
 
 fn setup() -> &'static Setup {
@@ -119,23 +124,26 @@ fn setup() -> &'static Setup {
             &win_bin.join("bcryptprimitives.dll"),
         );
         let fmi2 = root().join("examples/c/fmi2");
-        let importer = root().join("examples/c/fmi_importer.c");
-        let importer_win = win_bin.join("fmi_importer.exe");
-        mingw(
-            &["-I", fmi2.to_str().unwrap(), importer.to_str().unwrap()],
-            &importer_win,
-        );
-        let importer_linux = dir.join("fmi_importer");
-        cc(
-            &[
-                "-I",
-                fmi2.to_str().unwrap(),
-                importer.to_str().unwrap(),
-                "-ldl",
-                "-lm",
-            ],
-            &importer_linux,
-        );
+        // (linux, windows) executables of the FMI importer examples/c/<name>.c
+        let importer = |name: &str| {
+            let src = root().join(format!("examples/c/{name}.c"));
+            let win = win_bin.join(format!("{name}.exe"));
+            mingw(&["-I", fmi2.to_str().unwrap(), src.to_str().unwrap()], &win);
+            let linux = dir.join(name);
+            cc(
+                &[
+                    "-I",
+                    fmi2.to_str().unwrap(),
+                    src.to_str().unwrap(),
+                    "-ldl",
+                    "-lm",
+                ],
+                &linux,
+            );
+            (linux, win)
+        };
+        let (importer_linux, importer_win) = importer("fmi_importer");
+        let (me_importer_linux, me_importer_win) = importer("me_importer");
         let prefix = dir.join("wineprefix");
         let s = Setup {
             fmu,
@@ -144,6 +152,8 @@ fn setup() -> &'static Setup {
             win_bin,
             importer_linux,
             importer_win,
+            me_importer_linux,
+            me_importer_win,
         };
         // the first run creates the prefix (about 10 s); later ones take about a second
         let o = s.wine(&s.importer_win, &[]);
@@ -448,6 +458,36 @@ fn the_importer_under_wine_matches_linux64_bit_for_bit() {
     eprintln!(
         "Wine: {points} points x {outputs} outputs and the serialized state equal bit for bit"
     );
+}
+
+#[test]
+fn the_model_exchange_importer_under_wine_matches_linux64_bit_for_bit() {
+    if !tools_present() {
+        return;
+    }
+    let s = setup();
+    let linux = ok(
+        &Command::new(&s.me_importer_linux)
+            .arg(&s.unzipped)
+            .output()
+            .unwrap(),
+        "me_importer (linux64)",
+    );
+    let windows = ok(
+        &s.wine(&s.me_importer_win, &[&Setup::z_path(&s.unzipped)]),
+        "me_importer.exe under Wine (win64)",
+    );
+    for text in [&linux, &windows] {
+        assert_eq!(field(text, "failures"), 0.0, "{text}");
+        assert_eq!(field(text, "steps"), 30_000.0, "{text}");
+        assert!(field(text, "events") >= 1.0, "{text}");
+    }
+    // every event time and y_tip every 1 ms, printed with 17 digits: the same doubles
+    let (l, w) = (results(&linux), results(&windows));
+    let samples = l.iter().filter(|x| x.starts_with("y_tip ")).count();
+    assert_eq!(samples, 301, "y_tip every 1 ms from 0 to 0.3 s");
+    assert_eq!(l, w, "linux64 and win64 differ");
+    eprintln!("Wine: the Model Exchange run's {} lines equal", l.len());
 }
 
 /// Builds `examples/c/<name>.c` for Linux against the FMU's linux64 `sstruct.so` and for Windows
