@@ -29,8 +29,9 @@
  * (t with 17 digits); "y_tip t value" every 1 ms from t = 0 (y_tip is continuous state N,
  * 0-based; it must equal the output y_tip read with fmi2GetReal, bit for bit); at the end
  * "steps S", "events K", "t_end t", "failures F" (every call whose status is not fmi2OK is
- * printed as "FAIL ..." and counted). "log ..." lines echo the FMU's log (errors only: logging
- * is off). Exit status 0 only if failures is 0.
+ * printed as "FAIL ..." and counted, and the run stops after the step where one occurred).
+ * "log ..." lines echo the FMU's log (logging is off: only what it logs regardless, such as
+ * errors). Exit status 0 only if failures is 0.
  * Builds with the system compiler and, for Windows, with MinGW-w64 (x86_64-w64-mingw32-gcc).
  */
 #define _XOPEN_SOURCE 700 /* realpath, dlopen */
