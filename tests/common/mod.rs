@@ -1,6 +1,7 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod located;
 pub mod xml;
 
 /// The names of the FMI 2.0 continuous states for `n` links, in the order of
