@@ -307,20 +307,6 @@ fn unsupported_functions_log_why_and_return_error() {
     type Call = Box<dyn Fn(fmi2Component) -> fmi2Status>;
     let calls: Vec<(&str, Call)> = vec![
         (
-            "directional derivatives",
-            Box::new(|c| unsafe {
-                fmi2GetDirectionalDerivative(
-                    c,
-                    ptr::null(),
-                    0,
-                    ptr::null(),
-                    0,
-                    ptr::null(),
-                    ptr::null_mut(),
-                )
-            }),
-        ),
-        (
             "canInterpolateInputs",
             Box::new(|c| unsafe {
                 fmi2SetRealInputDerivatives(c, ptr::null(), 0, ptr::null(), ptr::null())

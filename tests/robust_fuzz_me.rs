@@ -1227,17 +1227,8 @@ impl<'e> MeWorld<'e> {
                 _ => fmi2GetStringStatus(c, PENDING_STATUS, &mut s_v),
             }
         };
-        // KNOWN BUG: the masks of src/fmi2/machine.rs allow the status getters in Terminated
-        // and Error whatever the interface, so an ME instance answers fmi2LastSuccessfulTime
-        // and fmi2Terminated there with fmi2OK; a Co-Simulation function is not part of the ME
-        // machine (FMI 2.0 §3.2.3) and must be refused. Counted and printed, not failed.
-        let cs_answer = matches!(f, F::GetRealStatus | F::GetBooleanStatus)
-            && matches!(st, Some(St::Terminated | St::Error));
-        if cs_answer && s == OK {
-            self.stats.borrow_mut().status(s);
-            KNOWN_BUG_HITS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-            return Ok(());
-        }
+        // a Co-Simulation function on an ME instance: refused in every state, the shared
+        // ones (Instantiated, Terminated, Error) included
         self.end(f, slot, st, s, Expect::Error)
     }
 
@@ -1475,15 +1466,7 @@ fn bits(v: &[f64]) -> Vec<u64> {
     v.iter().map(|x| x.to_bits()).collect()
 }
 
-/// Calls that met the `KNOWN BUG` of [`MeWorld::cs_only`].
-static KNOWN_BUG_HITS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-
 #[test]
 fn random_model_exchange_call_sequences_keep_every_invariant() {
     run(&MeFuzzer(Env::new()));
-    eprintln!(
-        "robust_fuzz_me: KNOWN BUG: {} calls of fmi2GetRealStatus/fmi2GetBooleanStatus answered \
-         fmi2OK on an ME instance in Terminated or Error",
-        KNOWN_BUG_HITS.load(std::sync::atomic::Ordering::Relaxed)
-    );
 }

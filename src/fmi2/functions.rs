@@ -38,6 +38,32 @@ pub unsafe fn with_component(
     guarded::<FmiState>(c, f, args, body)
 }
 
+/// [`with_component`] for a function of one interface only (`model_exchange` says which): on
+/// an instance of the other it is refused with `fmi2Error` — its states' masks cannot tell, as
+/// Instantiated, Terminated and Error are shared by both machines.
+unsafe fn with_interface(
+    model_exchange: bool,
+    c: fmi2Component,
+    f: Func,
+    args: impl FnOnce() -> String,
+    body: impl FnOnce(&mut Component) -> CallResult,
+) -> fmi2Status {
+    with_component(c, f, args, |comp| {
+        if comp.core.is_model_exchange() != model_exchange {
+            let (own, other) = if model_exchange {
+                ("Model Exchange", "Co-Simulation")
+            } else {
+                ("Co-Simulation", "Model Exchange")
+            };
+            return Err(format!(
+                "{} is a {own} function; this instance was instantiated for {other}",
+                f.name
+            ));
+        }
+        body(comp)
+    })
+}
+
 // ---------------------------------------------------------------------------------------------
 // Inquire platform and version
 
@@ -501,7 +527,8 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     value: *const fmi2Real,
 ) -> fmi2Status {
     let _ = (vr, order, value);
-    with_component(
+    with_interface(
+        false,
         c,
         m::SET_REAL_INPUT_DERIVATIVES,
         || format!("nvr = {nvr}"),
@@ -519,7 +546,8 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     let _ = (vr, order, value);
-    with_component(
+    with_interface(
+        false,
         c,
         m::GET_REAL_OUTPUT_DERIVATIVES,
         || format!("nvr = {nvr}"),
@@ -539,7 +567,8 @@ pub unsafe extern "C" fn fmi2DoStep(
     communicationStepSize: fmi2Real,
     noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
-    with_component(
+    with_interface(
+        false,
         c,
         m::DO_STEP,
         || {
@@ -556,7 +585,7 @@ pub unsafe extern "C" fn fmi2DoStep(
 /// `fmi2CancelStep`: there is never a pending step to cancel.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    with_component(c, m::CANCEL_STEP, String::new, |_| {
+    with_interface(false, c, m::CANCEL_STEP, String::new, |_| {
         unsupported(
             "fmi2DoStep is synchronous and never returns fmi2Pending, so no step can be cancelled",
         )
@@ -572,7 +601,8 @@ pub unsafe extern "C" fn fmi2GetStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
-    with_component(
+    with_interface(
+        false,
         c,
         m::GET_STATUS,
         || format!("s = {s}"),
@@ -593,7 +623,8 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    with_component(
+    with_interface(
+        false,
         c,
         m::GET_REAL_STATUS,
         || format!("s = {s}"),
@@ -619,7 +650,8 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    with_component(
+    with_interface(
+        false,
         c,
         m::GET_INTEGER_STATUS,
         || format!("s = {s}"),
@@ -639,7 +671,8 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    with_component(
+    with_interface(
+        false,
         c,
         m::GET_BOOLEAN_STATUS,
         || format!("s = {s}"),
@@ -665,7 +698,8 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     s: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    with_component(
+    with_interface(
+        false,
         c,
         m::GET_STRING_STATUS,
         || format!("s = {s}"),
@@ -785,7 +819,8 @@ pub unsafe extern "C" fn fmi2GetDerivatives(
     derivatives: *mut fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    with_component(
+    with_interface(
+        true,
         c,
         m::GET_DERIVATIVES,
         || format!("nx = {nx}"),
@@ -803,7 +838,8 @@ pub unsafe extern "C" fn fmi2GetEventIndicators(
     eventIndicators: *mut fmi2Real,
     ni: usize,
 ) -> fmi2Status {
-    with_component(
+    with_interface(
+        true,
         c,
         m::GET_EVENT_INDICATORS,
         || format!("ni = {ni}"),
@@ -821,7 +857,8 @@ pub unsafe extern "C" fn fmi2GetContinuousStates(
     x: *mut fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    with_component(
+    with_interface(
+        true,
         c,
         m::GET_CONTINUOUS_STATES,
         || format!("nx = {nx}"),
@@ -836,7 +873,8 @@ pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
     x_nominal: *mut fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    with_component(
+    with_interface(
+        true,
         c,
         m::GET_NOMINALS_OF_CONTINUOUS_STATES,
         || format!("nx = {nx}"),
