@@ -22,8 +22,8 @@ use std::collections::BTreeSet;
 use std::fmt;
 use std::io::{self, Write};
 
-/// Largest `N` an FMU can be packaged for (the XML has about 15 N variables, and the dense
-/// `Derivatives` rows of `der(v[k])` make it grow as N²: 21 MB at N = 1000).
+/// Largest `N` an FMU can be packaged for (the XML has about 15 N variables; dependency lists
+/// are bounded by [`MAX_LISTED_DEPENDENCIES`], so it grows as N).
 pub const MAX_FMU_LINKS: usize = 10_000;
 
 /// Smallest `N` an FMU can be packaged for (one preloaded joint).
@@ -571,18 +571,32 @@ pub fn dependencies(table: &Table, v: &Variable) -> Vec<usize> {
     deps
 }
 
-/// `<Unknown index dependencies>` for variable `v` (1-based index `vr + 1`).
+/// The longest `dependencies` list written. A longer one — the accelerations `der(v[k])`
+/// depend on every node (the mass matrix's inverse is dense), `y_exact[k]` on the first `k` —
+/// is left out, which FMI 2.0 reads as "depends on every known": a superset (for `der(v[k])`
+/// by just `E_diss`, `W_ext` and `v_H_now`), where writing it would make the XML grow as N²
+/// (21 MB at N = 1000). So the dependencies are exact for N up to about 250.
+pub const MAX_LISTED_DEPENDENCIES: usize = 512;
+
+/// `<Unknown index dependencies>` for variable `v` (1-based index `vr + 1`); `dependencies`
+/// left out past [`MAX_LISTED_DEPENDENCIES`].
 fn write_unknown<W: Write>(w: &mut Writer<W>, table: &Table, v: &Variable) -> io::Result<()> {
     let index = (v.vr + 1).to_string();
+    let listed = dependencies(table, v);
+    let element = w
+        .create_element("Unknown")
+        .with_attribute(("index", index.as_str()));
+    if listed.len() > MAX_LISTED_DEPENDENCIES {
+        return element.write_empty().map(|_| ());
+    }
     let mut deps = String::new();
-    for d in dependencies(table, v) {
+    for d in listed {
         if !deps.is_empty() {
             deps.push(' ');
         }
         deps.push_str(&d.to_string());
     }
-    w.create_element("Unknown")
-        .with_attribute(("index", index.as_str()))
+    element
         .with_attribute(("dependencies", deps.as_str()))
         .write_empty()?;
     Ok(())

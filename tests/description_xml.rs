@@ -597,3 +597,31 @@ fn committed_model_description_is_up_to_date() {
         );
     }
 }
+
+#[test]
+fn dependency_lists_are_exact_up_to_their_bound_and_all_knowns_past_it() {
+    // der(v[0]) depends on 2 (N + 1) + 3 states and 4 inputs: listed at N = 200 (409 + 4), left
+    // out (= every known) at N = 300 (609 + 4 > MAX_LISTED_DEPENDENCIES)
+    for (n, listed) in [(200, true), (300, false)] {
+        let xml = model_description(n);
+        let root = parse(&xml);
+        let table = Table::new(n);
+        let index = (table.by_name("der(v[0])").unwrap().vr + 1).to_string();
+        let row = root
+            .child("ModelStructure")
+            .and_then(|s| s.child("Derivatives"))
+            .expect("Derivatives")
+            .all("Unknown")
+            .find(|u| u.attr("index") == Some(index.as_str()))
+            .expect("der(v[0]) is a Derivatives row");
+        match row.attr("dependencies") {
+            Some(d) => {
+                assert!(listed, "N = {n}");
+                let count = d.split_whitespace().count();
+                assert_eq!(count, 2 * (n + 1) + 3 + 4);
+                assert!(count <= description::MAX_LISTED_DEPENDENCIES);
+            }
+            None => assert!(!listed, "N = {n}: dependencies missing"),
+        }
+    }
+}

@@ -1,4 +1,4 @@
-//! `sstruct-fmu`: packages the FMI 2.0 Co-Simulation FMU of the preloaded beam.
+//! `sstruct-fmu`: packages the FMI 2.0 FMU (Co-Simulation and Model Exchange) of the preloaded beam.
 //!
 //! ```text
 //! cargo run --release --bin sstruct-fmu -- [--links N] [--out PATH] [--platforms LIST] [--lib [PLATFORM=]PATH]
@@ -30,8 +30,9 @@ usage: sstruct-fmu [--links N] [--out PATH] [--platforms LIST] [--lib [PLATFORM=
        sstruct-fmu --stats [--links N]
        sstruct-fmu --fmi 3 [--xml] [--out PATH] [--platforms LIST] [--lib [PLATFORM=]PATH]...
 
-Writes the FMI 2.0 Co-Simulation FMU of the preloaded N-link S-structure, or with
---fmi 3 the FMI 3.0 one, whose N the importer sets in Configuration Mode.
+Writes the FMI 2.0 FMU (Co-Simulation and Model Exchange) of the preloaded
+N-link S-structure, or with --fmi 3 the FMI 3.0 one, whose N the importer
+sets in Configuration Mode.
   --links N   number of links, 2 <= N <= 10000 (default 6)
   --out PATH  output file (default: fmu/sstruct.fmu in the crate root;
               with --xml: standard output)
