@@ -505,6 +505,12 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
         m::GET_DIRECTIONAL_DERIVATIVE,
         || format!("nUnknown = {nUnknown}, nKnown = {nKnown}"),
         |comp| {
+            if !comp.core.is_model_exchange() {
+                return unsupported(
+                    "directional derivatives in Co-Simulation (its providesDirectionalDerivative \
+                     is false; the Model Exchange interface provides them)",
+                );
+            }
             let unknowns = slice(vUnknown_ref, nUnknown, "vUnknown_ref")?;
             let knowns = slice(vKnown_ref, nKnown, "vKnown_ref")?;
             let seeds = slice(dvKnown, nKnown, "dvKnown")?;

@@ -369,6 +369,10 @@ impl Simulation {
         if let Some(reason) = self.angle_out_of_range() {
             return Err(self.roll_back(reason));
         }
+        // the mode a reader of the state derivatives (the `der(...)` variables) sees: the laws'
+        // own at the state reached (the plain scheme keeps none, the located one that of its
+        // last piece); the next advance starts from the same either way
+        self.chain.regimes_at(&self.x, &mut self.regimes);
         self.time = t_end;
         Ok(n_sub)
     }

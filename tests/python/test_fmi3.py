@@ -73,12 +73,14 @@ def test_units_and_structure_agree_with_fmi2(fmu3_path, fmu_path):
     base = lambda name: name.split("[")[0]
     v2 = {base(v.name): v for v in md2.modelVariables}
     for v in md3.modelVariables:
-        if v.name in ("N", "N_joints"):
+        if v.name in ("N", "N_joints", "N_nodes"):
             continue
         assert v.unit == v2[v.name].unit, v.name
         assert v.causality == v2[v.name].causality, v.name
-    deps2 = {base(o.variable.name): sorted(d.name for d in (o.dependencies or [])) for o in md2.outputs}
-    deps3 = {o.variable.name: sorted(d.name for d in (o.dependencies or [])) for o in md3.outputs}
+    # the direct feedthrough of the inputs (FMI 2.0 adds, for its Model Exchange, the states)
+    inputs = {"T_r", "M_r", "y_base", "theta_base"}
+    deps2 = {base(o.variable.name): sorted(d.name for d in (o.dependencies or []) if d.name in inputs) for o in md2.outputs}
+    deps3 = {o.variable.name: sorted(d.name for d in (o.dependencies or []) if d.name in inputs) for o in md3.outputs}
     assert deps3 == {k: v for k, v in deps2.items() if k != "N"}
     assert sorted({base(u.variable.name) for u in md2.initialUnknowns} - {"N"}) == sorted(
         u.variable.name for u in md3.initialUnknowns
