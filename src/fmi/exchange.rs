@@ -256,4 +256,55 @@ impl<S: MachineState> Session<S> {
             "directional derivative",
         ))
     }
+
+    /// `GetAdjointDerivative` (FMI 3.0): `sensitivity = Jᵀ seed` — the seeds weigh the
+    /// unknowns (state derivatives), the sensitivities are those of the knowns (states or
+    /// inputs); analytic, in the held mode ([`Simulation::adjoint_derivative`]). A known given
+    /// twice gets the same sensitivity twice; an unknown given twice adds its seeds.
+    pub fn adjoint_derivative(
+        &mut self,
+        unknowns: &[Role],
+        knowns: &[Role],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> CallResult {
+        let m = exchange::continuous_state_count(self.n);
+        let mut w = vec![0.0; m];
+        for (role, &s) in unknowns.iter().zip(seed) {
+            if !s.is_finite() {
+                return Err(format!("a seed = {s} is not finite"));
+            }
+            match *role {
+                Role::Derivative(i) => w[i] += s,
+                _ => {
+                    return Err("an unknown of an adjoint derivative must be the derivative of a continuous state (outputs are not provided)".into())
+                }
+            }
+        }
+        if knowns.iter().any(|r| matches!(r, Role::Derivative(_))) {
+            return Err(
+                "a known of an adjoint derivative must be a continuous state or an input".into(),
+            );
+        }
+        if let Some(refused) = self.refuse_non_finite_inputs() {
+            return Ok(refused);
+        }
+        let mut scratch = std::mem::take(&mut self.scratch);
+        scratch.resize(2 * (m + 3), 0.0);
+        let mut dx = vec![0.0; m];
+        let r = self
+            .sim()
+            .map(|sim| sim.adjoint_derivative(&w, &mut scratch, &mut dx));
+        self.scratch = scratch;
+        let du = r?;
+        let du = [du.t_r, du.m_r, du.y_base, du.theta_base];
+        for (out, role) in sensitivity.iter_mut().zip(knowns) {
+            *out = match *role {
+                Role::State(i) => dx[i],
+                Role::Input(j) => du[j],
+                Role::Derivative(_) => unreachable!("refused above"),
+            };
+        }
+        Ok(Self::finite_or_discard(sensitivity, "adjoint derivative"))
+    }
 }
