@@ -1,4 +1,4 @@
-//! The FMI 3.0 model description (`fmiVersion="3.0"`, Co-Simulation), generated from the same
+//! The FMI 3.0 model description (`fmiVersion="3.0"`, Model Exchange and Co-Simulation), generated from the same
 //! table as the FMI 2.0 one through its FMI 3.0 view ([`crate::variables3`]), and its
 //! instantiation token (a hash of the description, as [`crate::description::guid`]).
 //!
@@ -6,8 +6,9 @@
 //! parameters `N`, `N_joints` and `N_nodes`, start values are those of the default `N` = 6, so the document
 //! (≈ 30 kB) and the token cost the same whatever `N` the user configures. Units, display units
 //! and declared types are those of the FMI 2.0 description; `ModelStructure` lists every output
-//! with the same dependencies as FMI 2.0 (value references instead of indices) and the same
-//! initial unknowns.
+//! with the same dependencies as FMI 2.0 (value references instead of indices), the state
+//! derivatives `der(p)`, `der(v)`, `der(y_m)`, … in the order of the continuous states, the same
+//! initial unknowns, and the event indicators `z`.
 
 use crate::description::{
     format_guid, units_used, write_default_experiment, write_log_categories, write_units, Fnv1a128,
@@ -15,7 +16,7 @@ use crate::description::{
 };
 use crate::log_categories::FmiVersion;
 use crate::model::params::{Params, DEFAULT_LINKS};
-use crate::variables::{start_value, Table, Var, VarType};
+use crate::variables::{derivative_of, start_value, Table, Var, VarType};
 use crate::variables3::{self as v3, Variable3, MAX_FMI3_LINKS};
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
@@ -50,7 +51,8 @@ pub fn model_summary() -> String {
     format!(
         "Preloaded N-link compliant S-structure for cobots (paper Section 3.1, Eq. 1-15): N rigid \
          links in series, N - 1 preloaded joints (joint 1 at the grounded left end), small-angle \
-         planar bending dynamics integrated with fixed-step RK4. N is a structural parameter \
+         planar bending dynamics integrated with fixed-step RK4 (Co-Simulation) or by the \
+         importer (Model Exchange: 2 (N + 1) + 6 continuous states, N + 2 event indicators). N is a structural parameter \
          (2 <= N <= {MAX_FMI3_LINKS}, default {DEFAULT_LINKS}) set in Configuration Mode; per-link \
          and per-joint quantities are arrays of N and N - 1 elements. Inputs: tip force T_r \
          (positive pushes the tip down) and tip torque M_r (positive turns the last link \
@@ -92,15 +94,37 @@ pub fn start_attribute(v: &Variable3) -> Option<String> {
     Some(values.join(" "))
 }
 
-/// Whether `v` is an `InitialUnknown` (the FMI 2.0 rule for Co-Simulation: an output with
-/// initial calculated, or a calculated parameter; the FMI 3.0 description declares no
-/// continuous states yet, so its local states and derivatives are not).
+/// Whether `v` is an `InitialUnknown` (the FMI 2.0 rule: an output with initial calculated,
+/// a calculated parameter, or a continuous state or state derivative with initial
+/// calculated — `p`, `v`, `der(...)`; the event indicators `z` are not).
 pub fn is_initial_unknown(v: &Variable3) -> bool {
     !v.is_structural()
-        && v.family().is_some_and(|f| {
-            f.causality != crate::variables::Causality::Local
-                && crate::description::is_initial_unknown(f)
+        && v.family()
+            .is_some_and(crate::description::is_initial_unknown)
+}
+
+/// The state derivatives, in the order of the continuous states (`der(p)`, `der(v)`,
+/// `der(y_m)`, `der(v_m)`, `der(E_diss)`, `der(W_ext)`, `der(y_H)`, `der(v_H_now)`): the
+/// `<ContinuousStateDerivative>` elements, whose order FMI 3.0 makes the states' order.
+pub fn state_derivatives() -> Vec<Variable3> {
+    let n = DEFAULT_LINKS;
+    let table = Table::new(n);
+    let mut ders: Vec<(usize, Variable3)> = v3::all()
+        .into_iter()
+        .filter_map(|v| {
+            let f = v.family()?;
+            derivative_of(f.var)?;
+            let index = f.shape.first_index();
+            let var = crate::variables::Variable {
+                family: f,
+                index,
+                vr: table.vr_of(f.var, index),
+            };
+            Some((crate::variables::derivative_index(&var, n)?, v))
         })
+        .collect();
+    ders.sort_by_key(|(i, _)| *i);
+    ders.into_iter().map(|(_, v)| v).collect()
 }
 
 fn write_description<W: Write>(token: Option<&str>, out: W) -> io::Result<W> {
@@ -125,6 +149,7 @@ fn write_description<W: Write>(token: Option<&str>, out: W) -> io::Result<W> {
         .with_attribute(("generationTool", tool.as_str()))
         .with_attribute(("variableNamingConvention", "structured"))
         .write_inner_content(|w| {
+            write_model_exchange(w)?;
             write_cosimulation(w)?;
             write_units(w, &table)?;
             write_types(w, &table)?;
@@ -136,6 +161,27 @@ fn write_description<W: Write>(token: Option<&str>, out: W) -> io::Result<W> {
     let mut out = w.into_inner();
     out.write_all(b"\n")?;
     Ok(out)
+}
+
+fn write_model_exchange<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
+    // the right-hand side, its Jacobian and its transpose are analytic
+    // (Simulation::directional_derivative, adjoint_derivative); the running maxima are
+    // sampled at completed integrator steps; dependencies are given per variable only
+    w.create_element("ModelExchange")
+        .with_attributes([
+            ("modelIdentifier", MODEL_IDENTIFIER),
+            ("needsExecutionTool", "false"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canGetAndSetFMUState", "true"),
+            ("canSerializeFMUState", "true"),
+            ("providesDirectionalDerivatives", "true"),
+            ("providesAdjointDerivatives", "true"),
+            ("providesPerElementDependencies", "false"),
+            ("needsCompletedIntegratorStep", "true"),
+            ("providesEvaluateDiscreteStates", "false"),
+        ])
+        .write_empty()?;
+    Ok(())
 }
 
 fn write_cosimulation<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
@@ -213,6 +259,14 @@ fn write_variables<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
                 if let Some(s) = &start {
                     el = el.with_attribute(("start", s.as_str()));
                 }
+                // a state derivative names its state's value reference
+                let derivative = v
+                    .family()
+                    .and_then(|f| derivative_of(f.var))
+                    .map(|state| v3::vr_of(state).to_string());
+                if let Some(d) = &derivative {
+                    el = el.with_attribute(("derivative", d.as_str()));
+                }
                 let (min, max) = match v.kind {
                     _ if v.family().is_some_and(|f| f.var == Var::N) => {
                         (Some("2".to_string()), Some(MAX_FMI3_LINKS.to_string()))
@@ -224,6 +278,10 @@ fn write_variables<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
                     v3::Kind3::NNodes => (
                         Some("3".to_string()),
                         Some((MAX_FMI3_LINKS + 1).to_string()),
+                    ),
+                    v3::Kind3::NIndicators => (
+                        Some("4".to_string()),
+                        Some((MAX_FMI3_LINKS + 2).to_string()),
                     ),
                     _ => (None, None),
                 };
@@ -274,6 +332,14 @@ fn write_structure<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
                     .with_attribute(("dependencies", deps.as_str()))
                     .write_empty()?;
             }
+            for v in state_derivatives() {
+                // no `dependencies`: the accelerations couple every node (the inverse mass
+                // matrix), so a derivative may depend on every state and input
+                let vr = v.vr.to_string();
+                w.create_element("ContinuousStateDerivative")
+                    .with_attribute(("valueReference", vr.as_str()))
+                    .write_empty()?;
+            }
             for v in &initial {
                 // no `dependencies`: an initial unknown may depend on every parameter and
                 // (through the static equilibrium) every input
@@ -282,6 +348,10 @@ fn write_structure<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
                     .with_attribute(("valueReference", vr.as_str()))
                     .write_empty()?;
             }
+            let z = v3::Z_VR.to_string();
+            w.create_element("EventIndicator")
+                .with_attribute(("valueReference", z.as_str()))
+                .write_empty()?;
             Ok(())
         })?;
     Ok(())

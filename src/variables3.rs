@@ -15,6 +15,11 @@
 //!   names a variable, not an expression such as `N − 1`); likewise `N_nodes` = `N + 1`, the
 //!   length of the per-node arrays (the Model Exchange states `p`, `v` and their derivatives),
 //!   with value reference [`N_NODES_VR`];
+//! - `z`, the `N + 2` event indicators of Model Exchange (the layout of
+//!   `Chain::event_indicators`), is an FMI 3.0 variable of its own with value reference
+//!   [`Z_VR`], sized by a fourth structural parameter `N_indicators` = `N + 2`
+//!   ([`N_INDICATORS_VR`]) (*forced*: an `<EventIndicator>` names a variable); it is not in the
+//!   shared table, so the FMI 2.0 description (which counts its indicators) does not change;
 //! - variability: as in the table, except that a non-Real `continuous` family is `discrete`
 //!   (*forced*: only floats may be continuous in FMI 3.0);
 //! - `N` (an output constant in FMI 2.0, where a constant parameter is illegal) is a
@@ -29,6 +34,12 @@ pub const N_JOINTS_VR: u32 = 1000;
 
 /// Value reference of `N_nodes`, outside the family indices like [`N_JOINTS_VR`].
 pub const N_NODES_VR: u32 = 1001;
+
+/// Value reference of `N_indicators` = `N + 2`, the length of `z`.
+pub const N_INDICATORS_VR: u32 = 1002;
+
+/// Value reference of `z`, the event indicators (Model Exchange).
+pub const Z_VR: u32 = 1003;
 
 /// Largest `N` an FMI 3.0 instance may be configured with: the model's own bound
 /// ([`MAX_LINKS`], also the C API's). The FMI 3.0 description does not grow with `N`, so only
@@ -75,6 +86,10 @@ pub enum Kind3 {
     NJoints,
     /// `N_nodes = N + 1`.
     NNodes,
+    /// `N_indicators = N + 2`.
+    NIndicators,
+    /// `z`: the `N + 2` event indicators.
+    EventIndicators,
 }
 
 /// One FMI 3.0 variable: a family of the table, `N_joints` or `N_nodes`.
@@ -87,19 +102,26 @@ pub struct Variable3 {
 }
 
 impl Variable3 {
-    /// Its family, if it is one (every variable but `N_joints`, `N_nodes`).
+    /// Its family, if it is one (every variable but `N_joints`, `N_nodes`, `N_indicators`,
+    /// `z`).
     pub fn family(&self) -> Option<&'static Family> {
         match self.kind {
             Kind3::Family(f) => Some(f),
-            Kind3::NJoints | Kind3::NNodes => None,
+            _ => None,
         }
     }
 
-    /// Whether it is a structural parameter (`N`, `N_joints`, `N_nodes`).
+    /// Whether it is `z`, the event indicators.
+    pub fn is_event_indicators(&self) -> bool {
+        self.kind == Kind3::EventIndicators
+    }
+
+    /// Whether it is a structural parameter (`N`, `N_joints`, `N_nodes`, `N_indicators`).
     pub fn is_structural(&self) -> bool {
         match self.kind {
             Kind3::Family(f) => f.var == Var::N,
-            Kind3::NJoints | Kind3::NNodes => true,
+            Kind3::NJoints | Kind3::NNodes | Kind3::NIndicators => true,
+            Kind3::EventIndicators => false,
         }
     }
 
@@ -108,9 +130,10 @@ impl Variable3 {
     pub fn structural_value(&self, n: usize) -> Option<usize> {
         match self.kind {
             Kind3::Family(f) if f.var == Var::N => Some(n),
-            Kind3::Family(_) => None,
+            Kind3::Family(_) | Kind3::EventIndicators => None,
             Kind3::NJoints => Some(n - 1),
             Kind3::NNodes => Some(n + 1),
+            Kind3::NIndicators => Some(n + 2),
         }
     }
 
@@ -128,6 +151,8 @@ impl Variable3 {
             Kind3::Family(f) => f.name,
             Kind3::NJoints => "N_joints",
             Kind3::NNodes => "N_nodes",
+            Kind3::NIndicators => "N_indicators",
+            Kind3::EventIndicators => "z",
         }
     }
 
@@ -147,6 +172,14 @@ impl Variable3 {
                               continuous states p, v and their derivatives); follows N (setting \
                               it to anything but N + 1 is an error)"
                 .to_string(),
+            Kind3::NIndicators => "Number of event indicators N + 2, the length of z; follows \
+                                   N (setting it to anything but N + 2 is an error)"
+                .to_string(),
+            Kind3::EventIndicators => "Event indicators of Model Exchange: z[1], z[2] the \
+                                       impactor cable's (slack/taut, force clipped), z[3] the \
+                                       body region's contact, z[3 + i] joint i's end stop; 1 for \
+                                       a law that is off; each >= 0 while the mode holds"
+                .to_string(),
         }
     }
 
@@ -154,6 +187,9 @@ impl Variable3 {
     pub fn ty(&self) -> Type3 {
         if self.is_structural() {
             return Type3::UInt64;
+        }
+        if self.is_event_indicators() {
+            return Type3::Float64;
         }
         match self.family().map(|f| f.ty) {
             Some(VarType::Real) => Type3::Float64,
@@ -166,6 +202,9 @@ impl Variable3 {
     pub fn causality(&self) -> &'static str {
         if self.is_structural() {
             return "structuralParameter";
+        }
+        if self.is_event_indicators() {
+            return "local";
         }
         match self.family().map(|f| f.causality) {
             Some(Causality::Independent) => "independent",
@@ -182,6 +221,9 @@ impl Variable3 {
         if self.is_structural() {
             return "fixed";
         }
+        if self.is_event_indicators() {
+            return "continuous";
+        }
         let f = self.family().expect("every other variable is a family");
         match f.variability {
             Variability::Constant => "constant",
@@ -196,6 +238,9 @@ impl Variable3 {
         if self.is_structural() {
             return Some("exact");
         }
+        if self.is_event_indicators() {
+            return Some("calculated");
+        }
         self.family()?.initial.map(|i| match i {
             Initial::Exact => "exact",
             Initial::Calculated => "calculated",
@@ -207,22 +252,38 @@ impl Variable3 {
         self.is_structural() || self.family().is_some_and(Family::has_start)
     }
 
-    /// Its shape: scalar, or an array of `N`, `N − 1` or `N + 1`.
-    pub fn shape(&self) -> Shape {
+    /// Its shape: scalar, or an array of `N`, `N − 1` or `N + 1` (`z`, of `N + 2`, has no
+    /// table shape: `None`).
+    pub fn shape(&self) -> Option<Shape> {
         match self.kind {
-            Kind3::Family(f) => f.shape,
-            Kind3::NJoints | Kind3::NNodes => Shape::Scalar,
+            Kind3::Family(f) => Some(f.shape),
+            Kind3::NJoints | Kind3::NNodes | Kind3::NIndicators => Some(Shape::Scalar),
+            Kind3::EventIndicators => None,
+        }
+    }
+
+    /// Its size as a formula: "scalar", "N", "N - 1", "N + 1", "N + 2".
+    pub fn size_formula(&self) -> &'static str {
+        match self.shape() {
+            Some(Shape::Scalar) => "scalar",
+            Some(Shape::PerLink) => "N",
+            Some(Shape::PerJoint) => "N - 1",
+            Some(Shape::PerNode) => "N + 1",
+            None => "N + 2",
         }
     }
 
     /// Number of values for `n` links (1 for a scalar).
     pub fn count(&self, n: usize) -> usize {
-        self.shape().count(n)
+        self.shape().map_or(n + 2, |s| s.count(n))
     }
 
     /// Value reference of the structural parameter that holds the array's length, if an array.
     pub fn dimension(&self) -> Option<u32> {
-        match self.shape() {
+        let Some(shape) = self.shape() else {
+            return Some(N_INDICATORS_VR);
+        };
+        match shape {
             Shape::Scalar => None,
             Shape::PerLink => Some(vr_of(Var::N)),
             Shape::PerJoint => Some(N_JOINTS_VR),
@@ -234,7 +295,7 @@ impl Variable3 {
     /// (FMI 3.0 `fmi3GetVariableDependencies` numbers array elements from 1, a scalar as 0).
     pub fn element_indices(&self, n: usize) -> std::ops::RangeInclusive<usize> {
         match self.shape() {
-            Shape::Scalar => 0..=0,
+            Some(Shape::Scalar) => 0..=0,
             _ => 1..=self.count(n),
         }
     }
@@ -248,10 +309,10 @@ pub fn vr_of(var: Var) -> u32 {
         .expect("every Var has a family") as u32
 }
 
-/// Every FMI 3.0 variable, in `ModelVariables` order: the families in table order, `N_joints`
-/// and `N_nodes` right after `N`.
+/// Every FMI 3.0 variable, in `ModelVariables` order: the families in table order, `N_joints`,
+/// `N_nodes` and `N_indicators` right after `N`, `z` last.
 pub fn all() -> Vec<Variable3> {
-    let mut out = Vec::with_capacity(FAMILIES.len() + 2);
+    let mut out = Vec::with_capacity(FAMILIES.len() + 4);
     for (i, f) in FAMILIES.iter().enumerate() {
         out.push(Variable3 {
             vr: i as u32,
@@ -266,8 +327,16 @@ pub fn all() -> Vec<Variable3> {
                 vr: N_NODES_VR,
                 kind: Kind3::NNodes,
             });
+            out.push(Variable3 {
+                vr: N_INDICATORS_VR,
+                kind: Kind3::NIndicators,
+            });
         }
     }
+    out.push(Variable3 {
+        vr: Z_VR,
+        kind: Kind3::EventIndicators,
+    });
     out
 }
 
@@ -283,6 +352,18 @@ pub fn by_vr(vr: u32) -> Option<Variable3> {
         return Some(Variable3 {
             vr,
             kind: Kind3::NNodes,
+        });
+    }
+    if vr == N_INDICATORS_VR {
+        return Some(Variable3 {
+            vr,
+            kind: Kind3::NIndicators,
+        });
+    }
+    if vr == Z_VR {
+        return Some(Variable3 {
+            vr,
+            kind: Kind3::EventIndicators,
         });
     }
     FAMILIES.get(vr as usize).map(|f| Variable3 {
@@ -327,7 +408,7 @@ mod tests {
     fn value_references_are_unique_and_found_again() {
         assert!(FAMILIES.len() < N_JOINTS_VR as usize);
         let vars = all();
-        assert_eq!(vars.len(), FAMILIES.len() + 2);
+        assert_eq!(vars.len(), FAMILIES.len() + 4);
         let mut seen = std::collections::HashSet::new();
         for v in &vars {
             assert!(seen.insert(v.vr));

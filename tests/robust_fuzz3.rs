@@ -466,6 +466,19 @@ impl World {
                     2 => (c"".as_ptr(), self.token.as_ptr()),
                     _ => (c"fz".as_ptr(), self.token.as_ptr()),
                 };
+                // a Model Exchange instance with the same arguments is made and freed at once
+                // (the same checks; tests/fmi3_exchange.rs exercises the ME machine)
+                let me = fmi3InstantiateModelExchange(
+                    name,
+                    token,
+                    null(),
+                    false,
+                    false,
+                    self.env(),
+                    Some(logger),
+                );
+                assert_eq!(me.is_null(), kind < 3, "ME instantiate kind {kind}");
+                fmi3FreeInstance(me);
                 let inst = fmi3InstantiateCoSimulation(
                     name,
                     token,
@@ -683,8 +696,11 @@ impl World {
                 }
                 2 => fmi3SetTime(c, 0.0),
                 3 => fmi3EnterStepMode(c),
+                // a Model Exchange function on this Co-Simulation instance (partial derivatives
+                // are answered for both interfaces now: tests/fmi3_exchange.rs)
                 4 => {
-                    fmi3GetDirectionalDerivative(c, null(), 0, null(), 0, null(), 0, null_mut(), 0)
+                    let mut count = 0usize;
+                    fmi3GetNumberOfContinuousStates(c, &mut count)
                 }
                 _ => fmi3ActivateModelPartition(c, 0, 0.0),
             },

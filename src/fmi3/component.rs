@@ -11,11 +11,14 @@
 use super::machine::State;
 use crate::description3;
 use crate::fmi::entry::FmuInstance;
+use crate::fmi::exchange::Role;
 use crate::fmi::log::Logger;
 use crate::fmi::machine::MachineState;
 use crate::fmi::session::{settable, CallResult, Outcome, Session};
 use crate::model::params::{Params, DEFAULT_LINKS};
-use crate::variables::{Causality, Initial, Shape, Variability, Variable};
+use crate::variables::{
+    derivative_index, state_index, Causality, Initial, Shape, Var, Variability, Variable,
+};
 use crate::variables3::{self as v3, Kind3, Type3, Variable3, MAX_FMI3_LINKS};
 
 /// Tag stored first in every [`Component3`]
@@ -31,12 +34,14 @@ pub type Component3 = FmuInstance<State>;
 type Layout = Vec<(Variable3, usize)>;
 
 impl Component3 {
-    /// `fmi3InstantiateCoSimulation`: checks the instance name, the token and the intermediate
-    /// variables, then builds the beam for the default `N`.
+    /// `fmi3InstantiateCoSimulation` and `fmi3InstantiateModelExchange` (`model_exchange`):
+    /// checks the instance name, the token and the intermediate variables, then builds the beam
+    /// for the default `N`.
     pub fn instantiate(
         instance_name: Option<&str>,
         token: Option<&str>,
         n_required_intermediate: usize,
+        model_exchange: bool,
         log: Logger,
     ) -> CallResult<Component3> {
         match instance_name {
@@ -57,14 +62,16 @@ impl Component3 {
                  no intermediate update (providesIntermediateUpdate = false)"
             ));
         }
+        let mut core = Session::new(
+            DEFAULT_LINKS,
+            Params::defaults(DEFAULT_LINKS),
+            State::Instantiated,
+            log,
+        );
+        core.model_exchange = model_exchange;
         Ok(Component3 {
             magic: COMPONENT3_MAGIC,
-            core: Session::new(
-                DEFAULT_LINKS,
-                Params::defaults(DEFAULT_LINKS),
-                State::Instantiated,
-                log,
-            ),
+            core,
             id: expected,
         })
     }
@@ -112,9 +119,27 @@ impl Component3 {
         Ok(outcome)
     }
 
-    /// `fmi3ExitInitializationMode`: validates every parameter and computes the initial state.
+    /// `fmi3ExitInitializationMode`: validates every parameter and computes the initial state;
+    /// then Step Mode (Co-Simulation) or Event Mode (Model Exchange).
     pub fn exit_initialization_mode(&mut self) -> CallResult {
-        self.core.initialize(State::StepMode)
+        let next = if self.core.model_exchange {
+            State::EventMode
+        } else {
+            State::StepMode
+        };
+        self.core.initialize(next)
+    }
+
+    /// `fmi3EnterEventMode` (Model Exchange).
+    pub fn enter_event_mode(&mut self) -> CallResult {
+        self.core.state = State::EventMode;
+        Ok(Outcome::Ok)
+    }
+
+    /// `fmi3EnterContinuousTimeMode` (Model Exchange).
+    pub fn enter_continuous_time_mode(&mut self) -> CallResult {
+        self.core.state = State::ContinuousTimeMode;
+        Ok(Outcome::Ok)
     }
 
     /// `fmi3Terminate`.
@@ -160,10 +185,11 @@ impl Component3 {
     fn size_text(&self, v: &Variable3) -> String {
         let c = v.count(self.core.n);
         match v.shape() {
-            Shape::Scalar => "1 value (scalar)".to_string(),
-            Shape::PerLink => format!("{c} elements (N = {})", self.core.n),
-            Shape::PerJoint => format!("{c} elements (N - 1 with N = {})", self.core.n),
-            Shape::PerNode => format!("{c} elements (N + 1 with N = {})", self.core.n),
+            Some(Shape::Scalar) => "1 value (scalar)".to_string(),
+            Some(Shape::PerLink) => format!("{c} elements (N = {})", self.core.n),
+            Some(Shape::PerJoint) => format!("{c} elements (N - 1 with N = {})", self.core.n),
+            Some(Shape::PerNode) => format!("{c} elements (N + 1 with N = {})", self.core.n),
+            None => format!("{c} elements (N + 2 with N = {})", self.core.n),
         }
     }
 
@@ -191,10 +217,20 @@ impl Component3 {
     ) -> CallResult {
         let layout = self.layout(vrs, ty, n_values)?;
         let n = self.core.n;
+        let mut outcome = Outcome::Ok;
         for (v, at) in &layout {
             if v.is_structural() {
                 let x = v.structural_value(n).expect("a structural parameter");
                 out(*at, x as f64);
+                continue;
+            }
+            if v.is_event_indicators() {
+                let mut z = vec![0.0; v.count(n)];
+                let o = self.core.get_event_indicators(&mut z)?;
+                if o != Outcome::Ok {
+                    outcome = o;
+                }
+                z.iter().enumerate().for_each(|(e, &x)| out(at + e, x));
                 continue;
             }
             for e in 0..v.count(n) {
@@ -205,7 +241,12 @@ impl Component3 {
                 .log
                 .call(|| format!("  {} ({} values)", v.name(), v.count(n)));
         }
-        Ok(self.core.reads_done())
+        let done = self.core.reads_done();
+        Ok(if outcome == Outcome::Ok {
+            done
+        } else {
+            outcome
+        })
     }
 
     /// Whether `v` may be set now (FMI 3.0 §2.3: in Configuration Mode the structural
@@ -224,19 +265,24 @@ impl Component3 {
                 )),
             };
         }
-        let f = v.family().expect("non-structural variables are families");
+        let Some(f) = v.family() else {
+            return Err(format!(
+                "{} is calculated (the event indicators) and cannot be set",
+                v.name()
+            ));
+        };
         let input = f.causality == Causality::Input;
         let exact = f.initial == Some(Initial::Exact) && f.variability != Variability::Constant;
         let ok = match self.core.state {
             State::Instantiated | State::InitializationMode => input || exact,
-            State::StepMode => input,
+            State::StepMode | State::EventMode | State::ContinuousTimeMode => input,
             _ => false,
         };
         let hint = match self.core.state {
             State::ConfigurationMode => {
-                " (only the structural parameters N, N_joints, N_nodes can)"
+                " (only the structural parameters N, N_joints, N_nodes, N_indicators can)"
             }
-            State::StepMode => " (only inputs can)",
+            State::StepMode | State::EventMode | State::ContinuousTimeMode => " (only inputs can)",
             _ => " (only inputs and parameters with initial=\"exact\" can)",
         };
         settable(v.name(), f, self.core.state, ok, hint)
@@ -277,14 +323,14 @@ impl Component3 {
         // the value came from a uint64_t; f64 holds every value up to 2^53 exactly, and any
         // larger one is out of bounds anyway
         match v.kind {
-            Kind3::NJoints | Kind3::NNodes => {
+            Kind3::NJoints | Kind3::NNodes | Kind3::NIndicators => {
                 let (n, name) = (self.core.n, v.name());
                 let want = v.structural_value(n).expect("a structural parameter");
                 if x != want as f64 {
-                    let rule = if v.kind == Kind3::NJoints {
-                        "N - 1"
-                    } else {
-                        "N + 1"
+                    let rule = match v.kind {
+                        Kind3::NJoints => "N - 1",
+                        Kind3::NNodes => "N + 1",
+                        _ => "N + 2",
                     };
                     return Err(format!(
                         "{name} = {x} is refused: it is {rule} = {want} and follows N (set N \
@@ -309,6 +355,46 @@ impl Component3 {
                 Ok(())
             }
         }
+    }
+
+    /// The Jacobian roles of every element of the variables `vrs` (whole variables, arrays
+    /// element by element, in order) for `fmi3GetDirectionalDerivative` and
+    /// `fmi3GetAdjointDerivative`: state derivatives (`der(p)`, `der(v)`, `der(y_m)`, …) as
+    /// unknowns (`unknown`), continuous states (`p`, `v`, `y_m`, …) or inputs as knowns;
+    /// anything else is refused by name.
+    pub fn roles(&self, vrs: &[u32], unknown: bool) -> CallResult<Vec<Role>> {
+        let n = self.core.n;
+        let mut out = Vec::new();
+        for &vr in vrs {
+            let v = v3::by_vr(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
+            let refuse = || {
+                let what = if unknown {
+                    "an unknown must be a state derivative der(...)"
+                } else {
+                    "a known must be a continuous state or an input"
+                };
+                format!("{} (vr {vr}) in a partial derivative: {what}", v.name())
+            };
+            let Some(f) = v.family().filter(|_| !v.is_structural()) else {
+                return Err(refuse());
+            };
+            for e in 0..v.count(n) {
+                let var = self.element(&v, e);
+                let role = if unknown {
+                    derivative_index(&var, n).map(Role::Derivative)
+                } else {
+                    state_index(&var, n).map(Role::State).or(match f.var {
+                        Var::TR => Some(Role::Input(0)),
+                        Var::MR => Some(Role::Input(1)),
+                        Var::YBase => Some(Role::Input(2)),
+                        Var::ThetaBase => Some(Role::Input(3)),
+                        _ => None,
+                    })
+                };
+                out.push(role.ok_or_else(refuse)?);
+            }
+        }
+        Ok(out)
     }
 
     /// `fmi3DoStep` from the master's `t` over `h` (s): the step of FMI 2.0

@@ -1,8 +1,9 @@
 //! Every function of the official `fmi3Functions.h` (75), exported with its exact C signature
 //! (checked against the header by `examples/c/fmi3_signatures.c`). Importers such as FMPy load
-//! every one by name, whatever the capability flags say, so those this Co-Simulation FMU does
-//! not offer (Model Exchange, Scheduled Execution, clocks, events, derivatives, the other
-//! numeric types) are exported too and answer with a logged error.
+//! every one by name, whatever the capability flags say, so those this FMU does not offer
+//! (Scheduled Execution, clocks, Co-Simulation's event mode, the other numeric types) are
+//! exported too and answer with a logged error. Model Exchange runs on the core's
+//! `fmi::exchange`, as FMI 2.0's does.
 //!
 //! Every function that takes an instance has the shape of FMI 2.0's
 //! (the core's `guarded`, [`crate::fmi::entry`]): a NULL or foreign instance is refused, the body runs
@@ -24,7 +25,9 @@ use crate::fmi::entry::{
     opt_str, out, serialize_fmu_state, serialized_fmu_state_size, set_debug_logging, set_fmu_state,
     shown, slice, slice_mut, step_args, unsupported, NO_OUTPUT_DERIVATIVES,
 };
+use crate::fmi::exchange::Role;
 use crate::fmi::log::{Category, Logger, Sink};
+use crate::fmi::machine::MachineState;
 use crate::fmi::session::{CallResult, Outcome};
 use crate::variables3::Type3;
 use std::os::raw::c_char;
@@ -39,6 +42,32 @@ unsafe fn with_instance(
     body: impl FnOnce(&mut Component3) -> CallResult,
 ) -> fmi3Status {
     guarded::<State>(c, f, args, body)
+}
+
+/// [`with_instance`] for a function of one interface only (`model_exchange` says which): on an
+/// instance of the other it is refused with `fmi3Error` — the masks cannot tell, as
+/// Instantiated, Initialization Mode, Terminated and Error are shared by both machines.
+unsafe fn with_interface(
+    model_exchange: bool,
+    c: fmi3Instance,
+    f: Func,
+    args: impl FnOnce() -> String,
+    body: impl FnOnce(&mut Component3) -> CallResult,
+) -> fmi3Status {
+    with_instance(c, f, args, |comp| {
+        if comp.core.is_model_exchange() != model_exchange {
+            let (own, other) = if model_exchange {
+                ("Model Exchange", "Co-Simulation")
+            } else {
+                ("Co-Simulation", "Model Exchange")
+            };
+            return Err(format!(
+                "{} is a {own} function; this instance was instantiated for {other}",
+                f.name
+            ));
+        }
+        body(comp)
+    })
 }
 
 /// `n` input Booleans at `p`, read as bytes (any non-zero byte is true; a C `bool` is one byte
@@ -104,8 +133,9 @@ unsafe fn refuse_instance(
     ptr::null_mut()
 }
 
-/// `fmi3InstantiateModelExchange`: NULL (this FMU is Co-Simulation only), with the reason
-/// logged.
+/// `fmi3InstantiateModelExchange`: a new Model Exchange instance for the default `N` = 6, or
+/// NULL with the reason logged; the checks of `fmi3InstantiateCoSimulation` (instance name,
+/// token; the resource path is not needed and may be NULL).
 #[no_mangle]
 pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instanceName: fmi3String,
@@ -116,19 +146,33 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instanceEnvironment: fmi3InstanceEnvironment,
     logMessage: fmi3LogMessageCallback,
 ) -> fmi3Instance {
-    let _ = (instantiationToken, resourcePath, visible, loggingOn);
-    let name = catch_unwind(|| opt_str(instanceName)).ok().flatten();
-    refuse_instance(
-        instanceEnvironment,
-        logMessage,
-        name.as_deref(),
-        "fmi3InstantiateModelExchange: this FMU implements Co-Simulation only (no \
-         <ModelExchange> in modelDescription.xml); use fmi3InstantiateCoSimulation; no instance \
-         was created",
+    let sink = Sink::Fmi3 {
+        environment: instanceEnvironment,
+        log_message: logMessage,
+    };
+    instantiate(
+        "fmi3InstantiateModelExchange",
+        Some(sink),
+        instanceName,
+        loggingOn,
+        |name, log| {
+            let token = opt_str(instantiationToken);
+            let path = opt_str(resourcePath);
+            log.call(|| {
+                format!(
+                    "fmi3InstantiateModelExchange(instanceName = {}, instantiationToken = {}, \
+                     resourcePath = {}, visible = {visible}, loggingOn = {loggingOn})",
+                    shown(&name.map(str::to_string)),
+                    shown(&token),
+                    shown(&path)
+                )
+            });
+            Component3::instantiate(name, token.as_deref(), 0, true, log.clone())
+        },
     )
 }
 
-/// `fmi3InstantiateScheduledExecution`: NULL (this FMU is Co-Simulation only), with the reason
+/// `fmi3InstantiateScheduledExecution`: NULL (this FMU has no Scheduled Execution), with the reason
 /// logged.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
@@ -150,9 +194,9 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
         instanceEnvironment,
         logMessage,
         name.as_deref(),
-        "fmi3InstantiateScheduledExecution: this FMU implements Co-Simulation only (no \
-         <ScheduledExecution> in modelDescription.xml); use fmi3InstantiateCoSimulation; no \
-         instance was created",
+        "fmi3InstantiateScheduledExecution: this FMU implements Co-Simulation and Model \
+         Exchange only (no <ScheduledExecution> in modelDescription.xml); use \
+         fmi3InstantiateCoSimulation or fmi3InstantiateModelExchange; no instance was created",
     )
 }
 
@@ -204,6 +248,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
                 name,
                 token.as_deref(),
                 nRequiredIntermediateVariables,
+                false,
                 log.clone(),
             )
         },
@@ -249,7 +294,7 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
 }
 
 /// `fmi3ExitInitializationMode`: validates the parameters and computes the initial state;
-/// the instance enters Step Mode.
+/// the instance enters Step Mode (Co-Simulation) or Event Mode (Model Exchange).
 #[no_mangle]
 pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
     with_instance(instance, m::EXIT_INITIALIZATION_MODE, String::new, |comp| {
@@ -257,12 +302,37 @@ pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> f
     })
 }
 
-/// `fmi3EnterEventMode`: not offered (`hasEventMode = false`).
+/// `fmi3EnterEventMode`: Model Exchange, from Continuous-Time Mode (or again in Event Mode);
+/// not offered to Co-Simulation (`hasEventMode = false`).
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
-    with_instance(instance, m::ENTER_EVENT_MODE, String::new, |_| {
-        unsupported("this FMU has no Event Mode (hasEventMode = false)")
+    with_instance(instance, m::ENTER_EVENT_MODE, String::new, |comp| {
+        if !comp.core.is_model_exchange() {
+            return unsupported("Co-Simulation has no Event Mode here (hasEventMode = false)");
+        }
+        in_model_exchange_modes(comp, "fmi3EnterEventMode", false)?;
+        comp.enter_event_mode()
     })
+}
+
+/// `Err` unless a Model Exchange instance is in Event Mode (`event_only`) or in Event or
+/// Continuous-Time Mode: the masks of the functions that Co-Simulation answers "not supported"
+/// in every state cannot tell.
+fn in_model_exchange_modes(comp: &Component3, name: &str, event_only: bool) -> CallResult<()> {
+    let s = comp.core.state;
+    let ok = s == State::EventMode || (!event_only && s == State::ContinuousTimeMode);
+    if ok {
+        return Ok(());
+    }
+    Err(format!(
+        "{name} is not allowed in state {} (only in {})",
+        s.name(),
+        if event_only {
+            "EventMode"
+        } else {
+            "EventMode and ContinuousTimeMode"
+        }
+    ))
 }
 
 /// `fmi3Terminate`.
@@ -1079,9 +1149,14 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
 }
 
 // ---------------------------------------------------------------------------------------------
-// Getting partial derivatives: not offered
+// Getting partial derivatives
 
-/// `fmi3GetDirectionalDerivative`: not offered (`providesDirectionalDerivatives = false`).
+/// `fmi3GetDirectionalDerivative`: `sensitivity = J seed` for unknowns that are state
+/// derivatives (`der(p)`, `der(v)`, `der(y_m)`, …, whole variables: an array gives all its
+/// elements) and knowns that are continuous states (`p`, `v`, `y_m`, …) or inputs; `nSeed`
+/// and `nSensitivity` are the knowns' and the unknowns' element counts. Analytic, in the
+/// current mode ([`crate::model::jacobian`]); outputs as unknowns are refused by name. Answered
+/// for Model Exchange and (the same right-hand side) Co-Simulation instances.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
     instance: fmi3Instance,
@@ -1094,22 +1169,26 @@ pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
     sensitivity: *mut fmi3Float64,
     nSensitivity: usize,
 ) -> fmi3Status {
-    let _ = (unknowns, knowns, seed, sensitivity);
     with_instance(
         instance,
         m::GET_DIRECTIONAL_DERIVATIVE,
         || {
             format!("nUnknowns = {nUnknowns}, nKnowns = {nKnowns}, nSeed = {nSeed}, nSensitivity = {nSensitivity}")
         },
-        |_| {
-            unsupported(
-                "directional derivatives are not provided (providesDirectionalDerivatives = false)",
-            )
+        |comp| {
+            let (u, k) = partial_roles(comp, unknowns, nUnknowns, knowns, nKnowns)?;
+            check_len(nSeed, k.len(), "nSeed", "the knowns")?;
+            check_len(nSensitivity, u.len(), "nSensitivity", "the unknowns")?;
+            let seed = slice(seed, nSeed, "seed")?;
+            let sens = slice_mut(sensitivity, nSensitivity, "sensitivity")?;
+            comp.core.directional_derivative(&u, &k, seed, sens)
         },
     )
 }
 
-/// `fmi3GetAdjointDerivative`: not offered (`providesAdjointDerivatives = false`).
+/// `fmi3GetAdjointDerivative`: `sensitivity = Jᵀ seed` with the unknowns and knowns of
+/// [`fmi3GetDirectionalDerivative`]; `nSeed` and `nSensitivity` are the unknowns' and the
+/// knowns' element counts. Analytic, O(N) ([`crate::model::jacobian::adjoint_derivative`]).
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetAdjointDerivative(
     instance: fmi3Instance,
@@ -1122,17 +1201,46 @@ pub unsafe extern "C" fn fmi3GetAdjointDerivative(
     sensitivity: *mut fmi3Float64,
     nSensitivity: usize,
 ) -> fmi3Status {
-    let _ = (unknowns, knowns, seed, sensitivity);
     with_instance(
         instance,
         m::GET_ADJOINT_DERIVATIVE,
         || {
             format!("nUnknowns = {nUnknowns}, nKnowns = {nKnowns}, nSeed = {nSeed}, nSensitivity = {nSensitivity}")
         },
-        |_| {
-            unsupported("adjoint derivatives are not provided (providesAdjointDerivatives = false)")
+        |comp| {
+            let (u, k) = partial_roles(comp, unknowns, nUnknowns, knowns, nKnowns)?;
+            check_len(nSeed, u.len(), "nSeed", "the unknowns")?;
+            check_len(nSensitivity, k.len(), "nSensitivity", "the knowns")?;
+            let seed = slice(seed, nSeed, "seed")?;
+            let sens = slice_mut(sensitivity, nSensitivity, "sensitivity")?;
+            comp.core.adjoint_derivative(&u, &k, seed, sens)
         },
     )
+}
+
+/// The roles of every element of the unknowns and of the knowns of a partial derivative.
+unsafe fn partial_roles(
+    comp: &Component3,
+    unknowns: *const fmi3ValueReference,
+    n_unknowns: usize,
+    knowns: *const fmi3ValueReference,
+    n_knowns: usize,
+) -> CallResult<(Vec<Role>, Vec<Role>)> {
+    let u = comp.roles(slice(unknowns, n_unknowns, "unknowns")?, true)?;
+    let k = comp.roles(slice(knowns, n_knowns, "knowns")?, false)?;
+    Ok((u, k))
+}
+
+/// `Err` unless the array length `got` (named `what`) is `want`, the element count of `whose`.
+fn check_len(got: usize, want: usize, what: &str, whose: &str) -> CallResult<()> {
+    if got == want {
+        Ok(())
+    } else {
+        Err(format!(
+            "{what} = {got}, but {whose} have {want} elements (every element of an array \
+             variable counts)"
+        ))
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1279,15 +1387,15 @@ pub unsafe extern "C" fn fmi3SetShiftFraction(
 /// `fmi3EvaluateDiscreteStates`: not offered (`providesEvaluateDiscreteStates = false`).
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> fmi3Status {
-    with_instance(
-        instance,
-        Func::named(m::DISCRETE_STATES, "fmi3EvaluateDiscreteStates"),
-        String::new,
-        |_| unsupported("providesEvaluateDiscreteStates = false"),
-    )
+    with_instance(instance, m::EVALUATE_DISCRETE_STATES, String::new, |_| {
+        unsupported("providesEvaluateDiscreteStates = false")
+    })
 }
 
-/// `fmi3UpdateDiscreteStates`: not offered (no Event Mode).
+/// `fmi3UpdateDiscreteStates` (Model Exchange, Event Mode): switches the mode of every
+/// piecewise law to the one its sign test gives at the current state, in one pass
+/// (`discreteStatesNeedUpdate` false); the states and nominals never jump, no time events.
+/// Not offered to Co-Simulation (no Event Mode). Every out-argument is required.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     instance: fmi3Instance,
@@ -1298,43 +1406,58 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     nextEventTimeDefined: *mut fmi3Boolean,
     nextEventTime: *mut fmi3Float64,
 ) -> fmi3Status {
-    let _ = (discreteStatesNeedUpdate, terminateSimulation);
-    let _ = (
-        nominalsOfContinuousStatesChanged,
-        valuesOfContinuousStatesChanged,
-    );
-    let _ = (nextEventTimeDefined, nextEventTime);
-    with_instance(
-        instance,
-        Func::named(m::DISCRETE_STATES, "fmi3UpdateDiscreteStates"),
-        String::new,
-        |_| unsupported("this FMU has no Event Mode (hasEventMode = false)"),
-    )
-}
-
-// ---------------------------------------------------------------------------------------------
-// Model Exchange: not offered
-
-const NO_ME: &str = "this FMU implements Co-Simulation only (no <ModelExchange>)";
-
-/// The body of every Model Exchange function: refused, this FMU is Co-Simulation only.
-unsafe fn model_exchange_only(
-    instance: fmi3Instance,
-    name: &'static str,
-    args: impl FnOnce() -> String,
-) -> fmi3Status {
-    with_instance(instance, Func::named(m::MODEL_EXCHANGE, name), args, |_| {
-        unsupported(NO_ME)
+    with_instance(instance, m::UPDATE_DISCRETE_STATES, String::new, |comp| {
+        if !comp.core.is_model_exchange() {
+            return unsupported("Co-Simulation has no Event Mode here (hasEventMode = false)");
+        }
+        in_model_exchange_modes(comp, "fmi3UpdateDiscreteStates", true)?;
+        let need = out(discreteStatesNeedUpdate, "discreteStatesNeedUpdate")?;
+        let terminate = out(terminateSimulation, "terminateSimulation")?;
+        let nominals = out(
+            nominalsOfContinuousStatesChanged,
+            "nominalsOfContinuousStatesChanged",
+        )?;
+        let values = out(
+            valuesOfContinuousStatesChanged,
+            "valuesOfContinuousStatesChanged",
+        )?;
+        let time_defined = out(nextEventTimeDefined, "nextEventTimeDefined")?;
+        let time = out(nextEventTime, "nextEventTime")?;
+        let (outcome, update) = comp.core.new_discrete_states()?;
+        comp.core.log.call(|| {
+            format!(
+                "  mode changed = {}, terminate = {}",
+                update.mode_changed, update.terminate
+            )
+        });
+        *need = false;
+        *terminate = update.terminate;
+        *nominals = false;
+        *values = false;
+        *time_defined = false;
+        *time = 0.0;
+        Ok(outcome)
     })
 }
 
-/// `fmi3EnterContinuousTimeMode`: Model Exchange only.
+// ---------------------------------------------------------------------------------------------
+// Model Exchange (FMI 3.0 §3.2): the importer integrates, the core's `fmi::exchange` answers
+
+/// `fmi3EnterContinuousTimeMode`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
-    model_exchange_only(instance, "fmi3EnterContinuousTimeMode", String::new)
+    with_interface(
+        true,
+        instance,
+        m::ENTER_CONTINUOUS_TIME_MODE,
+        String::new,
+        |comp| comp.enter_continuous_time_mode(),
+    )
 }
 
-/// `fmi3CompletedIntegratorStep`: Model Exchange only.
+/// `fmi3CompletedIntegratorStep`: raises the running maxima to the accepted state; never asks
+/// for an event (every switch has an indicator), asks to terminate when the state has left the
+/// model.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     instance: fmi3Instance,
@@ -1342,103 +1465,177 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     enterEventMode: *mut fmi3Boolean,
     terminateSimulation: *mut fmi3Boolean,
 ) -> fmi3Status {
-    let _ = (
-        noSetFMUStatePriorToCurrentPoint,
-        enterEventMode,
-        terminateSimulation,
-    );
-    model_exchange_only(instance, "fmi3CompletedIntegratorStep", String::new)
+    with_interface(
+        true,
+        instance,
+        m::COMPLETED_INTEGRATOR_STEP,
+        || format!("noSetFMUStatePriorToCurrentPoint = {noSetFMUStatePriorToCurrentPoint}"),
+        |comp| {
+            let enter = out(enterEventMode, "enterEventMode")?;
+            let terminate = out(terminateSimulation, "terminateSimulation")?;
+            let (outcome, stop) = comp.core.completed_integrator_step()?;
+            *enter = false;
+            *terminate = stop;
+            Ok(outcome)
+        },
+    )
 }
 
-/// `fmi3SetTime`: Model Exchange only.
+/// `fmi3SetTime`: the time (s) of the states and inputs that follow.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
-    model_exchange_only(instance, "fmi3SetTime", || format!("time = {time}"))
+    with_interface(
+        true,
+        instance,
+        m::SET_TIME,
+        || format!("time = {time}"),
+        |comp| comp.core.set_time(time),
+    )
 }
 
-/// `fmi3SetContinuousStates`: Model Exchange only.
+/// `fmi3SetContinuousStates`: `2 (N + 1) + 6` states in the order of the
+/// `<ContinuousStateDerivative>` elements (`p`, `v`, `y_m`, `v_m`, `E_diss`, `W_ext`, `y_H`,
+/// `v_H_now`); Discard (nothing taken) if one is not finite.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetContinuousStates(
     instance: fmi3Instance,
     continuousStates: *const fmi3Float64,
     nContinuousStates: usize,
 ) -> fmi3Status {
-    let _ = continuousStates;
-    model_exchange_only(instance, "fmi3SetContinuousStates", || {
-        format!("nContinuousStates = {nContinuousStates}")
-    })
+    with_interface(
+        true,
+        instance,
+        m::SET_CONTINUOUS_STATES,
+        || format!("nContinuousStates = {nContinuousStates}"),
+        |comp| {
+            comp.core.set_continuous_states(slice(
+                continuousStates,
+                nContinuousStates,
+                "continuousStates",
+            )?)
+        },
+    )
 }
 
-/// `fmi3GetContinuousStateDerivatives`: Model Exchange only.
+/// `fmi3GetContinuousStateDerivatives`: the right-hand side in the current mode.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
     instance: fmi3Instance,
     derivatives: *mut fmi3Float64,
     nContinuousStates: usize,
 ) -> fmi3Status {
-    let _ = derivatives;
-    model_exchange_only(instance, "fmi3GetContinuousStateDerivatives", || {
-        format!("nContinuousStates = {nContinuousStates}")
-    })
+    with_interface(
+        true,
+        instance,
+        m::GET_CONTINUOUS_STATE_DERIVATIVES,
+        || format!("nContinuousStates = {nContinuousStates}"),
+        |comp| {
+            comp.core
+                .get_derivatives(slice_mut(derivatives, nContinuousStates, "derivatives")?)
+        },
+    )
 }
 
-/// `fmi3GetEventIndicators`: Model Exchange only.
+/// `fmi3GetEventIndicators`: `N + 2` indicators (the variable `z`), each ≥ 0 while the mode
+/// holds.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetEventIndicators(
     instance: fmi3Instance,
     eventIndicators: *mut fmi3Float64,
     nEventIndicators: usize,
 ) -> fmi3Status {
-    let _ = eventIndicators;
-    model_exchange_only(instance, "fmi3GetEventIndicators", || {
-        format!("nEventIndicators = {nEventIndicators}")
-    })
+    with_interface(
+        true,
+        instance,
+        m::GET_EVENT_INDICATORS,
+        || format!("nEventIndicators = {nEventIndicators}"),
+        |comp| {
+            comp.core.get_event_indicators(slice_mut(
+                eventIndicators,
+                nEventIndicators,
+                "eventIndicators",
+            )?)
+        },
+    )
 }
 
-/// `fmi3GetContinuousStates`: Model Exchange only.
+/// `fmi3GetContinuousStates`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetContinuousStates(
     instance: fmi3Instance,
     continuousStates: *mut fmi3Float64,
     nContinuousStates: usize,
 ) -> fmi3Status {
-    let _ = continuousStates;
-    model_exchange_only(instance, "fmi3GetContinuousStates", || {
-        format!("nContinuousStates = {nContinuousStates}")
-    })
+    with_interface(
+        true,
+        instance,
+        m::GET_CONTINUOUS_STATES,
+        || format!("nContinuousStates = {nContinuousStates}"),
+        |comp| {
+            comp.core.get_continuous_states(slice_mut(
+                continuousStates,
+                nContinuousStates,
+                "continuousStates",
+            )?)
+        },
+    )
 }
 
-/// `fmi3GetNominalsOfContinuousStates`: Model Exchange only.
+/// `fmi3GetNominalsOfContinuousStates`: the states' scales, from the parameters as set.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
     instance: fmi3Instance,
     nominals: *mut fmi3Float64,
     nContinuousStates: usize,
 ) -> fmi3Status {
-    let _ = nominals;
-    model_exchange_only(instance, "fmi3GetNominalsOfContinuousStates", || {
-        format!("nContinuousStates = {nContinuousStates}")
-    })
+    with_interface(
+        true,
+        instance,
+        m::GET_NOMINALS_OF_CONTINUOUS_STATES,
+        || format!("nContinuousStates = {nContinuousStates}"),
+        |comp| {
+            comp.core
+                .get_nominals(slice_mut(nominals, nContinuousStates, "nominals")?)
+        },
+    )
 }
 
-/// `fmi3GetNumberOfEventIndicators`: Model Exchange only.
+/// `fmi3GetNumberOfEventIndicators`: `N + 2` for the configured `N`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
     instance: fmi3Instance,
     nEventIndicators: *mut usize,
 ) -> fmi3Status {
-    let _ = nEventIndicators;
-    model_exchange_only(instance, "fmi3GetNumberOfEventIndicators", String::new)
+    with_interface(
+        true,
+        instance,
+        m::GET_NUMBER_OF_EVENT_INDICATORS,
+        String::new,
+        |comp| {
+            let count = out(nEventIndicators, "nEventIndicators")?;
+            *count = crate::integrate::exchange::event_indicator_count(comp.core.n);
+            Ok(Outcome::Ok)
+        },
+    )
 }
 
-/// `fmi3GetNumberOfContinuousStates`: Model Exchange only.
+/// `fmi3GetNumberOfContinuousStates`: `2 (N + 1) + 6` for the configured `N`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
     instance: fmi3Instance,
     nContinuousStates: *mut usize,
 ) -> fmi3Status {
-    let _ = nContinuousStates;
-    model_exchange_only(instance, "fmi3GetNumberOfContinuousStates", String::new)
+    with_interface(
+        true,
+        instance,
+        m::GET_NUMBER_OF_CONTINUOUS_STATES,
+        String::new,
+        |comp| {
+            let count = out(nContinuousStates, "nContinuousStates")?;
+            *count = crate::integrate::exchange::continuous_state_count(comp.core.n);
+            Ok(Outcome::Ok)
+        },
+    )
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1529,6 +1726,6 @@ pub unsafe extern "C" fn fmi3ActivateModelPartition(
         instance,
         m::ACTIVATE_MODEL_PARTITION,
         || format!("clockReference = {clockReference}, activationTime = {activationTime}"),
-        |_| unsupported("this FMU implements Co-Simulation only (no <ScheduledExecution>)"),
+        |_| unsupported("Scheduled Execution only (no <ScheduledExecution>)"),
     )
 }

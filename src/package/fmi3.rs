@@ -164,12 +164,7 @@ prototype, Table 1). The same physics as the FMI 2.0 FMU packaged for that N, bi
         platforms = html(&platforms.join(", ")),
     );
     for v in v3::all() {
-        let size = match v.shape() {
-            crate::variables::Shape::Scalar => "scalar",
-            crate::variables::Shape::PerLink => "N",
-            crate::variables::Shape::PerJoint => "N - 1",
-            crate::variables::Shape::PerNode => "N + 1",
-        };
+        let size = v.size_formula();
         s.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             html(v.name()),

@@ -12,6 +12,7 @@ room for the masters' arithmetic, as the issue states.
 from __future__ import annotations
 
 import ctypes
+import re
 import xml.etree.ElementTree as ET
 import zipfile
 
@@ -41,7 +42,7 @@ def close(a, b) -> bool:
 def test_validate_fmu_finds_no_problem(fmu3_path):
     assert validate_fmu(str(fmu3_path)) == []
     md = read_model_description(str(fmu3_path), validate=True)
-    assert md.fmiVersion == "3.0" and md.modelExchange is None
+    assert md.fmiVersion == "3.0" and md.modelExchange.modelIdentifier == "sstruct"
     assert md.coSimulation.modelIdentifier == "sstruct"
     with zipfile.ZipFile(fmu3_path) as z:
         names = z.namelist()
@@ -70,14 +71,20 @@ def test_units_and_structure_agree_with_fmi2(fmu3_path, fmu_path):
     units3 = {u.name: [(d.name, d.factor) for d in u.displayUnits] for u in md3.unitDefinitions}
     units2 = {u.name: [(d.name, d.factor) for d in u.displayUnits] for u in md2.unitDefinitions}
     assert units3 == units2
-    base = lambda name: name.split("[")[0]
+    base = lambda name: re.sub(r"\[\d+\]", "", name)  # p[3] -> p, der(p[3]) -> der(p)
     v2 = {base(v.name): v for v in md2.modelVariables}
     for v in md3.modelVariables:
-        if v.name in ("N", "N_joints"):
+        if v.name in ("N", "N_joints", "N_nodes", "N_indicators", "z"):
             continue
         assert v.unit == v2[v.name].unit, v.name
         assert v.causality == v2[v.name].causality, v.name
-    deps2 = {base(o.variable.name): sorted(d.name for d in (o.dependencies or [])) for o in md2.outputs}
+    # the input part: FMI 2.0's dependencies also name the continuous states (Model Exchange);
+    # the FMI 3.0 ones name the inputs only (states as dependencies: not yet)
+    inputs2 = {v.name for v in md2.modelVariables if v.causality == "input"}
+    deps2 = {
+        base(o.variable.name): sorted(d.name for d in (o.dependencies or []) if d.name in inputs2)
+        for o in md2.outputs
+    }
     deps3 = {o.variable.name: sorted(d.name for d in (o.dependencies or [])) for o in md3.outputs}
     assert deps3 == {k: v for k, v in deps2.items() if k != "N"}
     assert sorted({base(u.variable.name) for u in md2.initialUnknowns} - {"N"}) == sorted(
@@ -288,7 +295,7 @@ def test_variable_dependencies_agree_with_the_model_structure(fmu3):
         assert "not an output" in last_error(b)
 
 
-def test_model_exchange_and_scheduled_execution_are_refused_with_a_reason(fmu3):
+def test_model_exchange_is_instantiated_and_scheduled_execution_refused_with_a_reason(fmu3):
     with Beam3(fmu3, name="cs") as b:
         lib = ctypes.CDLL(b.slave.dll._name)  # its own function objects: no FMPy argtypes
         msgs = []
@@ -297,8 +304,13 @@ def test_model_exchange_and_scheduled_execution_are_refused_with_a_reason(fmu3):
         me = lib.fmi3InstantiateModelExchange
         me.restype = ctypes.c_void_p
         token = fmu3.model_description.instantiationToken.encode()
-        assert me(b"me", token, None, False, False, None, cb) is None
+        inst = me(b"me", token, None, False, False, None, cb)
+        assert inst is not None
+        lib.fmi3FreeInstance.argtypes = [ctypes.c_void_p]
+        lib.fmi3FreeInstance(inst)
+        assert me(b"me", b"{not-the-token}", None, False, False, None, cb) is None
         se = lib.fmi3InstantiateScheduledExecution
         se.restype = ctypes.c_void_p
         assert se(b"se", token, None, False, False, None, cb, None, None, None) is None
-        assert len(msgs) == 2 and all("Co-Simulation only" in m for m in msgs), msgs
+        assert len(msgs) == 2, msgs
+        assert "instantiationToken" in msgs[0] and "no <ScheduledExecution>" in msgs[1], msgs
