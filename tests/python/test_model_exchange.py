@@ -133,3 +133,31 @@ def test_cvode_on_a_long_beam(build_fmu):
     print(f"N = 600, 2 ms: the tip moves {moved:.3e} m; max |y_tip difference| = {err:.3e} m")
     assert moved > 1e-7  # the comparison is not of two beams at rest
     assert err <= 1e-7
+
+
+# ---- FMI 3.0: the same Model Exchange in fmu/sstruct-fmi3.fmu, N structural (FMPy's
+# simulate_fmu never enters Configuration Mode, so these run at the default N = 6; another N
+# is covered in process by tests/fmi3_exchange.rs) ----
+
+
+def test_the_fmi3_fmu_offers_model_exchange_beside_co_simulation(fmu3_path):
+    md = read_model_description(str(fmu3_path), validate=True)
+    assert md.modelExchange.modelIdentifier == "sstruct"
+    assert md.coSimulation.modelIdentifier == "sstruct"
+    assert md.modelExchange.providesAdjointDerivatives  # FMPy reads no FMI 3.0 directional flag
+    assert md.numberOfContinuousStates == 2 * 7 + 6
+    assert md.numberOfEventIndicators == 6 + 2
+    states = [d.variable.derivative.name for d in md.derivatives]
+    assert states == ["p", "v", "y_m", "v_m", "E_diss", "W_ext", "y_H", "v_H_now"]
+    assert [e.variable.name for e in md.eventIndicators] == ["z"]
+
+
+def test_fmi3_cvode_on_the_paper_rig_matches_the_located_core(fmu3_path):
+    start = {"impactor": True}
+    me = me_run(fmu3_path, 1.0, start)
+    cs = cs_run(fmu3_path, 1.0, start)
+    err = np.max(np.abs(at(me, cs["time"]) - cs["y_tip"]))
+    print(f"FMI 3.0 rig, 1 s: max |y_tip(ME, CVode) - y_tip(CS, located)| = {err:.3e} m")
+    assert err <= 1e-7
+    # the cable's switches are handled as events, as in FMI 2.0
+    assert len(event_times(me)) >= 3
