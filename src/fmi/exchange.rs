@@ -7,6 +7,8 @@ use super::machine::MachineState;
 use super::session::{CallResult, Outcome, Session};
 use crate::integrate::exchange::{self, StateError};
 use crate::integrate::Simulation;
+use crate::model::loads::Loads;
+use crate::variables::{derivative_index, state_index, Var, Variable};
 
 /// What `NewDiscreteStates` reports: the mode is switched in one pass, so no further iteration
 /// is needed, the states and their nominals never jump, and there are no time events.
@@ -24,6 +26,28 @@ impl<S: MachineState> Session<S> {
         self.model_exchange
     }
 
+    /// `Err` unless the instance was made for `model_exchange` (true: Model Exchange, false:
+    /// Co-Simulation): a function of one interface called on an instance of the other, which
+    /// the state masks cannot tell in the states both machines share (Instantiated,
+    /// Terminated, Error, …).
+    pub fn require_interface(&self, model_exchange: bool, function: &str) -> CallResult<()> {
+        if self.model_exchange == model_exchange {
+            return Ok(());
+        }
+        let kind = |me: bool| {
+            if me {
+                "Model Exchange"
+            } else {
+                "Co-Simulation"
+            }
+        };
+        Err(format!(
+            "{function} is a {} function; this instance was instantiated for {}",
+            kind(model_exchange),
+            kind(self.model_exchange)
+        ))
+    }
+
     /// The initialised simulation, its outputs dropped (the importer is about to change or read
     /// the state).
     fn sim_mut(&mut self) -> CallResult<&mut Simulation> {
@@ -37,6 +61,22 @@ impl<S: MachineState> Session<S> {
         self.inst
             .simulation()
             .ok_or_else(|| "the instance is not initialised".to_string())
+    }
+
+    /// `f` of the initialised simulation and `len` values of the session's workspace, which is
+    /// kept between calls: once it has grown, an evaluation allocates nothing.
+    fn with_scratch<R>(
+        &mut self,
+        len: usize,
+        f: impl FnOnce(&Simulation, &mut [f64]) -> R,
+    ) -> CallResult<R> {
+        let mut scratch = std::mem::take(&mut self.scratch);
+        if scratch.len() < len {
+            scratch.resize(len, 0.0);
+        }
+        let r = self.sim().map(|sim| f(sim, &mut scratch[..len]));
+        self.scratch = scratch;
+        r
     }
 
     /// `Err` unless `got` is the expected count `want` of `what`.
@@ -54,15 +94,12 @@ impl<S: MachineState> Session<S> {
     /// would be NaN. The outputs then read at the last finite inputs, as after a discarded
     /// Co-Simulation step.
     fn refuse_non_finite_inputs(&mut self) -> Option<Outcome> {
-        let l = self.inst.loads();
-        let bad = [
-            ("T_r", l.t_r),
-            ("M_r", l.m_r),
-            ("y_base", l.y_base),
-            ("theta_base", l.theta_base),
-        ]
-        .into_iter()
-        .find(|(_, v)| !v.is_finite())?;
+        let bad = self
+            .inst
+            .loads()
+            .named()
+            .into_iter()
+            .find(|(_, v)| !v.is_finite())?;
         self.mark_discarded();
         Some(Outcome::Discard(format!(
             "input {} = {} is not finite: the derivatives and event indicators are not defined",
@@ -117,14 +154,8 @@ impl<S: MachineState> Session<S> {
         if let Some(refused) = self.refuse_non_finite_inputs() {
             return Ok(refused);
         }
-        let mut scratch = std::mem::take(&mut self.scratch);
-        let dim = want + 3;
-        scratch.resize(dim, 0.0);
-        let r = self
-            .sim()
-            .map(|sim| sim.continuous_derivatives(&mut scratch, out));
-        self.scratch = scratch;
-        r?;
+        // the full state's derivative, the three maxima included
+        self.with_scratch(want + 3, |sim, full| sim.continuous_derivatives(full, out))?;
         Ok(Self::finite_or_discard(out, "derivative"))
     }
 
@@ -198,6 +229,37 @@ pub enum Role {
     Input(usize),
 }
 
+/// The inputs' families in the order of [`Loads::named`], the index of [`Role::Input`].
+const INPUTS: [Var; 4] = [Var::TR, Var::MR, Var::YBase, Var::ThetaBase];
+
+impl Role {
+    /// The role of variable `v` (of a table for `n` links) as an unknown (`unknown`: a state
+    /// derivative) or as a known (a continuous state or an input), if it has that role.
+    pub fn of(v: &Variable, n: usize, unknown: bool) -> Option<Role> {
+        if unknown {
+            derivative_index(v, n).map(Role::Derivative)
+        } else {
+            state_index(v, n).map(Role::State).or_else(|| {
+                INPUTS
+                    .iter()
+                    .position(|&input| input == v.family.var)
+                    .map(Role::Input)
+            })
+        }
+    }
+
+    /// Why variable `name` (value reference `vr`) cannot be an unknown (`unknown`) or a known
+    /// of a `call` ("directional derivative", "partial derivative").
+    pub fn refusal(name: &str, vr: u32, unknown: bool, call: &str) -> String {
+        let what = if unknown {
+            "an unknown must be a state derivative der(...)"
+        } else {
+            "a known must be a continuous state or an input"
+        };
+        format!("{name} (vr {vr}) in a {call}: {what}")
+    }
+}
+
 impl<S: MachineState> Session<S> {
     /// `GetDirectionalDerivative`: `dv_unknown = J dv_known` for unknowns that are state
     /// derivatives and knowns that are states or inputs (analytic, in the held mode; see
@@ -211,46 +273,44 @@ impl<S: MachineState> Session<S> {
         dv_unknown: &mut [f64],
     ) -> CallResult {
         let m = exchange::continuous_state_count(self.n);
-        let mut dx = vec![0.0; m];
-        let mut du = [0.0f64; 4];
         for (role, &d) in knowns.iter().zip(dv_known) {
             if !d.is_finite() {
                 return Err(format!("a seed dvKnown = {d} is not finite"));
             }
-            match *role {
-                Role::State(i) => dx[i] += d,
-                Role::Input(j) => du[j] += d,
-                Role::Derivative(_) => return Err(
+            if let Role::Derivative(_) = role {
+                return Err(
                     "a known of a directional derivative must be a continuous state or an input"
                         .into(),
-                ),
+                );
             }
         }
         if let Some(refused) = self.refuse_non_finite_inputs() {
             return Ok(refused);
         }
-        let du = crate::model::loads::Loads {
-            t_r: du[0],
-            m_r: du[1],
-            y_base: du[2],
-            theta_base: du[3],
-        };
-        let mut scratch = std::mem::take(&mut self.scratch);
-        scratch.resize(2 * (m + 3), 0.0);
-        let mut jv = vec![0.0; m];
-        let r = self
-            .sim()
-            .map(|sim| sim.directional_derivative(&dx, du, &mut scratch, &mut jv));
-        self.scratch = scratch;
-        r?;
-        for (out, role) in dv_unknown.iter_mut().zip(unknowns) {
-            *out = match *role {
-                Role::Derivative(i) => jv[i],
-                _ => {
-                    return Err("an unknown of a directional derivative must be the derivative of a continuous state (outputs are not provided)".into())
+        // workspace: the state direction dx, the result J dx, the Jacobian's two full states
+        self.with_scratch(2 * m + 2 * (m + 3), |sim, ws| {
+            let (dx, rest) = ws.split_at_mut(m);
+            let (jv, work) = rest.split_at_mut(m);
+            dx.iter_mut().for_each(|v| *v = 0.0);
+            let mut du = [0.0f64; 4];
+            for (role, &d) in knowns.iter().zip(dv_known) {
+                match *role {
+                    Role::State(i) => dx[i] += d,
+                    Role::Input(j) => du[j] += d,
+                    Role::Derivative(_) => unreachable!("refused above"),
                 }
-            };
-        }
+            }
+            sim.directional_derivative(dx, Loads::from_values(du), work, jv);
+            for (out, role) in dv_unknown.iter_mut().zip(unknowns) {
+                *out = match *role {
+                    Role::Derivative(i) => jv[i],
+                    _ => {
+                        return Err("an unknown of a directional derivative must be the derivative of a continuous state (outputs are not provided)".to_string())
+                    }
+                };
+            }
+            Ok(())
+        })??;
         Ok(Self::finite_or_discard(
             dv_unknown,
             "directional derivative",
@@ -269,16 +329,12 @@ impl<S: MachineState> Session<S> {
         sensitivity: &mut [f64],
     ) -> CallResult {
         let m = exchange::continuous_state_count(self.n);
-        let mut w = vec![0.0; m];
         for (role, &s) in unknowns.iter().zip(seed) {
             if !s.is_finite() {
                 return Err(format!("a seed = {s} is not finite"));
             }
-            match *role {
-                Role::Derivative(i) => w[i] += s,
-                _ => {
-                    return Err("an unknown of an adjoint derivative must be the derivative of a continuous state (outputs are not provided)".into())
-                }
+            if !matches!(role, Role::Derivative(_)) {
+                return Err("an unknown of an adjoint derivative must be the derivative of a continuous state (outputs are not provided)".into());
             }
         }
         if knowns.iter().any(|r| matches!(r, Role::Derivative(_))) {
@@ -289,22 +345,26 @@ impl<S: MachineState> Session<S> {
         if let Some(refused) = self.refuse_non_finite_inputs() {
             return Ok(refused);
         }
-        let mut scratch = std::mem::take(&mut self.scratch);
-        scratch.resize(2 * (m + 3), 0.0);
-        let mut dx = vec![0.0; m];
-        let r = self
-            .sim()
-            .map(|sim| sim.adjoint_derivative(&w, &mut scratch, &mut dx));
-        self.scratch = scratch;
-        let du = r?;
-        let du = [du.t_r, du.m_r, du.y_base, du.theta_base];
-        for (out, role) in sensitivity.iter_mut().zip(knowns) {
-            *out = match *role {
-                Role::State(i) => dx[i],
-                Role::Input(j) => du[j],
-                Role::Derivative(_) => unreachable!("refused above"),
-            };
-        }
+        // workspace: the weights w, the result Jᵀ w, the Jacobian's two full states
+        self.with_scratch(2 * m + 2 * (m + 3), |sim, ws| {
+            let (w, rest) = ws.split_at_mut(m);
+            let (dx, work) = rest.split_at_mut(m);
+            w.iter_mut().for_each(|v| *v = 0.0);
+            for (role, &s) in unknowns.iter().zip(seed) {
+                if let Role::Derivative(i) = *role {
+                    w[i] += s;
+                }
+            }
+            let du = sim.adjoint_derivative(w, work, dx);
+            let du = du.named().map(|(_, v)| v);
+            for (out, role) in sensitivity.iter_mut().zip(knowns) {
+                *out = match *role {
+                    Role::State(i) => dx[i],
+                    Role::Input(j) => du[j],
+                    Role::Derivative(_) => unreachable!("refused above"),
+                };
+            }
+        })?;
         Ok(Self::finite_or_discard(sensitivity, "adjoint derivative"))
     }
 }

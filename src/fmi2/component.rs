@@ -12,9 +12,7 @@ use crate::fmi::exchange::Role;
 use crate::fmi::log::Logger;
 use crate::fmi::session::{settable, CallResult, Outcome, Session};
 use crate::model::params::{Params, DEFAULT_LINKS};
-use crate::variables::{
-    derivative_index, state_index, Causality, Initial, Var, VarType, Variability, Variable,
-};
+use crate::variables::{Causality, Initial, VarType, Variability, Variable};
 
 /// Tag stored first in every [`Component`]
 /// ([`crate::fmi::machine::MachineState::INSTANCE_MAGIC`]).
@@ -219,29 +217,11 @@ impl Component {
     /// derivatives as unknowns (`unknown`), continuous states or inputs as knowns; anything else
     /// is refused by name.
     pub fn roles(&self, vrs: &[u32], unknown: bool) -> CallResult<Vec<Role>> {
-        let n = self.core.n;
         vrs.iter()
             .map(|&vr| {
                 let v = self.variable(vr, VarType::Real)?;
-                let role = if unknown {
-                    derivative_index(&v, n).map(Role::Derivative)
-                } else {
-                    state_index(&v, n).map(Role::State).or(match v.family.var {
-                        Var::TR => Some(Role::Input(0)),
-                        Var::MR => Some(Role::Input(1)),
-                        Var::YBase => Some(Role::Input(2)),
-                        Var::ThetaBase => Some(Role::Input(3)),
-                        _ => None,
-                    })
-                };
-                role.ok_or_else(|| {
-                    let what = if unknown {
-                        "an unknown must be a state derivative der(...)"
-                    } else {
-                        "a known must be a continuous state or an input"
-                    };
-                    format!("{} (vr {vr}) in a directional derivative: {what}", v.name())
-                })
+                Role::of(&v, self.core.n, unknown)
+                    .ok_or_else(|| Role::refusal(&v.name(), vr, unknown, "directional derivative"))
             })
             .collect()
     }

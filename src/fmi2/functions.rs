@@ -49,17 +49,7 @@ unsafe fn with_interface(
     body: impl FnOnce(&mut Component) -> CallResult,
 ) -> fmi2Status {
     with_component(c, f, args, |comp| {
-        if comp.core.is_model_exchange() != model_exchange {
-            let (own, other) = if model_exchange {
-                ("Model Exchange", "Co-Simulation")
-            } else {
-                ("Co-Simulation", "Model Exchange")
-            };
-            return Err(format!(
-                "{} is a {own} function; this instance was instantiated for {other}",
-                f.name
-            ));
-        }
+        comp.core.require_interface(model_exchange, f.name)?;
         body(comp)
     })
 }

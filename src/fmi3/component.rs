@@ -16,9 +16,7 @@ use crate::fmi::log::Logger;
 use crate::fmi::machine::MachineState;
 use crate::fmi::session::{settable, CallResult, Outcome, Session};
 use crate::model::params::{Params, DEFAULT_LINKS};
-use crate::variables::{
-    derivative_index, state_index, Causality, Initial, Shape, Var, Variability, Variable,
-};
+use crate::variables::{Causality, Initial, Shape, Variability, Variable};
 use crate::variables3::{self as v3, Kind3, Type3, Variable3, MAX_FMI3_LINKS};
 
 /// Tag stored first in every [`Component3`]
@@ -367,30 +365,12 @@ impl Component3 {
         let mut out = Vec::new();
         for &vr in vrs {
             let v = v3::by_vr(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
-            let refuse = || {
-                let what = if unknown {
-                    "an unknown must be a state derivative der(...)"
-                } else {
-                    "a known must be a continuous state or an input"
-                };
-                format!("{} (vr {vr}) in a partial derivative: {what}", v.name())
-            };
-            let Some(f) = v.family().filter(|_| !v.is_structural()) else {
+            let refuse = || Role::refusal(v.name(), vr, unknown, "partial derivative");
+            if v.family().is_none() || v.is_structural() {
                 return Err(refuse());
-            };
+            }
             for e in 0..v.count(n) {
-                let var = self.element(&v, e);
-                let role = if unknown {
-                    derivative_index(&var, n).map(Role::Derivative)
-                } else {
-                    state_index(&var, n).map(Role::State).or(match f.var {
-                        Var::TR => Some(Role::Input(0)),
-                        Var::MR => Some(Role::Input(1)),
-                        Var::YBase => Some(Role::Input(2)),
-                        Var::ThetaBase => Some(Role::Input(3)),
-                        _ => None,
-                    })
-                };
+                let role = Role::of(&self.element(&v, e), n, unknown);
                 out.push(role.ok_or_else(refuse)?);
             }
         }

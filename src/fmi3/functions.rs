@@ -55,17 +55,7 @@ unsafe fn with_interface(
     body: impl FnOnce(&mut Component3) -> CallResult,
 ) -> fmi3Status {
     with_instance(c, f, args, |comp| {
-        if comp.core.is_model_exchange() != model_exchange {
-            let (own, other) = if model_exchange {
-                ("Model Exchange", "Co-Simulation")
-            } else {
-                ("Co-Simulation", "Model Exchange")
-            };
-            return Err(format!(
-                "{} is a {own} function; this instance was instantiated for {other}",
-                f.name
-            ));
-        }
+        comp.core.require_interface(model_exchange, f.name)?;
         body(comp)
     })
 }
@@ -146,28 +136,57 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instanceEnvironment: fmi3InstanceEnvironment,
     logMessage: fmi3LogMessageCallback,
 ) -> fmi3Instance {
-    let sink = Sink::Fmi3 {
-        environment: instanceEnvironment,
-        log_message: logMessage,
-    };
-    instantiate(
+    instantiate3(
         "fmi3InstantiateModelExchange",
-        Some(sink),
-        instanceName,
+        Sink::Fmi3 {
+            environment: instanceEnvironment,
+            log_message: logMessage,
+        },
+        [instanceName, instantiationToken, resourcePath],
         loggingOn,
+        || format!("visible = {visible}, loggingOn = {loggingOn}"),
+        0,
+        true,
+    )
+}
+
+/// The body of both instantiation functions: the call logged (with `args`, the function's own
+/// arguments after the three strings `[instanceName, instantiationToken, resourcePath]`), then
+/// [`Component3::instantiate`] for Model Exchange or Co-Simulation.
+#[allow(clippy::too_many_arguments)]
+unsafe fn instantiate3(
+    function: &'static str,
+    sink: Sink,
+    [instance_name, token, path]: [fmi3String; 3],
+    logging_on: fmi3Boolean,
+    args: impl FnOnce() -> String,
+    n_required_intermediate: usize,
+    model_exchange: bool,
+) -> fmi3Instance {
+    instantiate(
+        function,
+        Some(sink),
+        instance_name,
+        logging_on,
         |name, log| {
-            let token = opt_str(instantiationToken);
-            let path = opt_str(resourcePath);
+            let token = opt_str(token);
+            let path = opt_str(path);
             log.call(|| {
                 format!(
-                    "fmi3InstantiateModelExchange(instanceName = {}, instantiationToken = {}, \
-                     resourcePath = {}, visible = {visible}, loggingOn = {loggingOn})",
+                    "{function}(instanceName = {}, instantiationToken = {}, resourcePath = {}, {})",
                     shown(&name.map(str::to_string)),
                     shown(&token),
-                    shown(&path)
+                    shown(&path),
+                    args()
                 )
             });
-            Component3::instantiate(name, token.as_deref(), 0, true, log.clone())
+            Component3::instantiate(
+                name,
+                token.as_deref(),
+                n_required_intermediate,
+                model_exchange,
+                log.clone(),
+            )
         },
     )
 }
@@ -220,38 +239,23 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     intermediateUpdate: fmi3IntermediateUpdateCallback,
 ) -> fmi3Instance {
     let _ = (requiredIntermediateVariables, intermediateUpdate);
-    let sink = Sink::Fmi3 {
-        environment: instanceEnvironment,
-        log_message: logMessage,
-    };
-    instantiate(
+    instantiate3(
         "fmi3InstantiateCoSimulation",
-        Some(sink),
-        instanceName,
+        Sink::Fmi3 {
+            environment: instanceEnvironment,
+            log_message: logMessage,
+        },
+        [instanceName, instantiationToken, resourcePath],
         loggingOn,
-        |name, log| {
-            let token = opt_str(instantiationToken);
-            let path = opt_str(resourcePath);
-            log.call(|| {
-                format!(
-                    "fmi3InstantiateCoSimulation(instanceName = {}, instantiationToken = {}, \
-                     resourcePath = {}, visible = {visible}, loggingOn = {loggingOn}, \
-                     eventModeUsed = {eventModeUsed}, earlyReturnAllowed = \
-                     {earlyReturnAllowed}, nRequiredIntermediateVariables = \
-                     {nRequiredIntermediateVariables})",
-                    shown(&name.map(str::to_string)),
-                    shown(&token),
-                    shown(&path)
-                )
-            });
-            Component3::instantiate(
-                name,
-                token.as_deref(),
-                nRequiredIntermediateVariables,
-                false,
-                log.clone(),
+        || {
+            format!(
+                "visible = {visible}, loggingOn = {loggingOn}, eventModeUsed = {eventModeUsed}, \
+                 earlyReturnAllowed = {earlyReturnAllowed}, nRequiredIntermediateVariables = \
+                 {nRequiredIntermediateVariables}"
             )
         },
+        nRequiredIntermediateVariables,
+        false,
     )
 }
 
@@ -307,18 +311,19 @@ pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> f
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
     with_instance(instance, m::ENTER_EVENT_MODE, String::new, |comp| {
-        if !comp.core.is_model_exchange() {
-            return unsupported("Co-Simulation has no Event Mode here (hasEventMode = false)");
-        }
         in_model_exchange_modes(comp, "fmi3EnterEventMode", false)?;
         comp.enter_event_mode()
     })
 }
 
 /// `Err` unless a Model Exchange instance is in Event Mode (`event_only`) or in Event or
-/// Continuous-Time Mode: the masks of the functions that Co-Simulation answers "not supported"
-/// in every state cannot tell.
+/// Continuous-Time Mode; on a Co-Simulation instance "not supported" (`hasEventMode = false`).
+/// The masks of these functions, which Co-Simulation answers in every state, cannot tell.
 fn in_model_exchange_modes(comp: &Component3, name: &str, event_only: bool) -> CallResult<()> {
+    if !comp.core.is_model_exchange() {
+        return unsupported("Co-Simulation has no Event Mode here (hasEventMode = false)")
+            .map(|_| ());
+    }
     let s = comp.core.state;
     let ok = s == State::EventMode || (!event_only && s == State::ContinuousTimeMode);
     if ok {
@@ -1407,9 +1412,6 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     nextEventTime: *mut fmi3Float64,
 ) -> fmi3Status {
     with_instance(instance, m::UPDATE_DISCRETE_STATES, String::new, |comp| {
-        if !comp.core.is_model_exchange() {
-            return unsupported("Co-Simulation has no Event Mode here (hasEventMode = false)");
-        }
         in_model_exchange_modes(comp, "fmi3UpdateDiscreteStates", true)?;
         let need = out(discreteStatesNeedUpdate, "discreteStatesNeedUpdate")?;
         let terminate = out(terminateSimulation, "terminateSimulation")?;

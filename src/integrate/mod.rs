@@ -23,16 +23,6 @@ use crate::model::statics::{self, StaticsError};
 use std::f64::consts::FRAC_PI_2;
 use std::fmt;
 
-/// The inputs by FMU name, for the finiteness checks.
-fn input_values(loads: Loads) -> [(&'static str, f64); 4] {
-    [
-        ("T_r", loads.t_r),
-        ("M_r", loads.m_r),
-        ("y_base", loads.y_base),
-        ("theta_base", loads.theta_base),
-    ]
-}
-
 /// Number of equal RK4 substeps for an interval `h` (s) with largest substep `h_max` (s):
 /// `ceil(h/h_max − 1e-9)`, at least 1, so that `h = 1e-3`, `h_max = 1e-5` gives exactly 100.
 pub fn substeps(h: f64, h_max: f64) -> u64 {
@@ -188,7 +178,7 @@ impl Simulation {
     /// `init_static`, else `q_start` at rest. The drop mass starts at rest, its cable slack by
     /// `drop_height`.
     pub fn new(params: Params, loads: Loads, t_start: f64) -> Result<Simulation, InitError> {
-        for (name, v) in input_values(loads).into_iter().chain([("time", t_start)]) {
+        for (name, v) in loads.named().into_iter().chain([("time", t_start)]) {
             if !v.is_finite() {
                 return Err(InitError::NonFiniteInput(name, v));
             }
@@ -324,7 +314,7 @@ impl Simulation {
                 h_int,
             });
         }
-        for (name, v) in input_values(self.loads) {
+        for (name, v) in self.loads.named() {
             if !v.is_finite() {
                 return Err(StepError::NonFiniteInput(name, v));
             }

@@ -26,6 +26,26 @@ impl Loads {
         }
     }
 
+    /// The four inputs with their names, in the order `T_r`, `M_r`, `y_base`, `theta_base`.
+    pub fn named(self) -> [(&'static str, f64); 4] {
+        [
+            ("T_r", self.t_r),
+            ("M_r", self.m_r),
+            ("y_base", self.y_base),
+            ("theta_base", self.theta_base),
+        ]
+    }
+
+    /// The inputs from their values in the order of [`Loads::named`].
+    pub fn from_values([t_r, m_r, y_base, theta_base]: [f64; 4]) -> Loads {
+        Loads {
+            t_r,
+            m_r,
+            y_base,
+            theta_base,
+        }
+    }
+
     /// Whether the base is displaced (`y_base` or `theta_base` non-zero).
     #[inline]
     pub fn base_moved(&self) -> bool {
