@@ -19,6 +19,7 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 
 OUT = ["y_tip", "e_d", "v_tip", "v_m"]
+RIG = {"impactor": True}  # the paper's rig: the built-in impactor on
 
 
 def me_run(path, stop, start_values, rtol=1e-11, output_interval=1e-3):
@@ -90,15 +91,27 @@ def test_the_fmu_offers_model_exchange_beside_co_simulation(fmu_path):
     assert md.modelExchange.providesDirectionalDerivative
 
 
-def test_cvode_on_the_paper_rig_matches_the_located_core(fmu_path):
-    start = {"impactor": True}
-    me = me_run(fmu_path, 1.0, start)
-    cs = cs_run(fmu_path, 1.0, start)
+def against_the_located_core(path, stop, start, label, output_interval=1e-3):
+    """CVode's run against the same FMU's located CS run, at the CS output points: returns the
+    ME result, the CS result and the largest |y_tip| difference (m), printed."""
+    me = me_run(path, stop, start, output_interval=output_interval)
+    cs = cs_run(path, stop, start, output_interval=output_interval)
     err = np.max(np.abs(at(me, cs["time"]) - cs["y_tip"]))
-    print(f"rig, 1 s: max |y_tip(ME, CVode) - y_tip(CS, located)| = {err:.3e} m")
+    print(f"{label}, {stop} s: max |y_tip(ME, CVode) - y_tip(CS, located)| = {err:.3e} m")
+    return me, cs, err
+
+
+def rig_against_the_located_core(path, label):
+    """The paper rig over 1 s against the located core, within 1e-7 m; returns the ME result."""
+    me, _, err = against_the_located_core(path, 1.0, RIG, f"{label} rig")
     assert err <= 1e-7
+    return me
+
+
+def test_cvode_on_the_paper_rig_matches_the_located_core(fmu_path):
+    me = rig_against_the_located_core(fmu_path, "FMI 2.0")
     # every cable switch where the located core has one, within 1e-6 s
-    fine = cs_run(fmu_path, 1.0, start, output_interval=1e-5)
+    fine = cs_run(fmu_path, 1.0, RIG, output_interval=1e-5)
     md = read_model_description(str(fmu_path))
     p = {v.name: float(v.start) for v in md.modelVariables if v.start is not None and v.type == "Real"}
     want = cable_switches(fine, p["k_d"], p["c_d"])
@@ -111,12 +124,7 @@ def test_cvode_on_the_paper_rig_matches_the_located_core(fmu_path):
 
 @pytest.mark.parametrize("links", [2, 50])
 def test_cvode_matches_the_located_core_at_other_sizes(build_fmu, links):
-    path = build_fmu(links)
-    start = {"impactor": True}
-    me = me_run(path, 0.3, start)
-    cs = cs_run(path, 0.3, start)
-    err = np.max(np.abs(at(me, cs["time"]) - cs["y_tip"]))
-    print(f"N = {links}, 0.3 s: max |y_tip difference| = {err:.3e} m")
+    me, _, err = against_the_located_core(build_fmu(links), 0.3, RIG, f"N = {links}")
     assert err <= 1e-7
     assert len(event_times(me)) >= 1
 
@@ -124,13 +132,10 @@ def test_cvode_matches_the_located_core_at_other_sizes(build_fmu, links):
 def test_cvode_on_a_long_beam(build_fmu):
     # N = 600 (1 206 states): no gravity (the default 60 m beam would sag past the model), the
     # straight beam at rest released under a 10 mN tip load, 2 ms
-    path = build_fmu(600)
     start = {"g": 0.0, "init_static": False, "T_r": 0.01}
-    me = me_run(path, 2e-3, start, output_interval=1e-4)
-    cs = cs_run(path, 2e-3, start, output_interval=1e-4)
-    err = np.max(np.abs(at(me, cs["time"]) - cs["y_tip"]))
+    _, cs, err = against_the_located_core(build_fmu(600), 2e-3, start, "N = 600", 1e-4)
     moved = np.max(np.abs(cs["y_tip"] - cs["y_tip"][0]))
-    print(f"N = 600, 2 ms: the tip moves {moved:.3e} m; max |y_tip difference| = {err:.3e} m")
+    print(f"N = 600: the tip moves {moved:.3e} m")
     assert moved > 1e-7  # the comparison is not of two beams at rest
     assert err <= 1e-7
 
@@ -153,11 +158,6 @@ def test_the_fmi3_fmu_offers_model_exchange_beside_co_simulation(fmu3_path):
 
 
 def test_fmi3_cvode_on_the_paper_rig_matches_the_located_core(fmu3_path):
-    start = {"impactor": True}
-    me = me_run(fmu3_path, 1.0, start)
-    cs = cs_run(fmu3_path, 1.0, start)
-    err = np.max(np.abs(at(me, cs["time"]) - cs["y_tip"]))
-    print(f"FMI 3.0 rig, 1 s: max |y_tip(ME, CVode) - y_tip(CS, located)| = {err:.3e} m")
-    assert err <= 1e-7
+    me = rig_against_the_located_core(fmu3_path, "FMI 3.0")
     # the cable's switches are handled as events, as in FMI 2.0
     assert len(event_times(me)) >= 3
