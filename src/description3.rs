@@ -6,7 +6,8 @@
 //! parameters `N`, `N_joints` and `N_nodes`, start values are those of the default `N` = 6, so the document
 //! (≈ 30 kB) and the token cost the same whatever `N` the user configures. Units, display units
 //! and declared types are those of the FMI 2.0 description; `ModelStructure` lists every output
-//! with the same dependencies as FMI 2.0 (value references instead of indices), the state
+//! with the same dependencies as FMI 2.0 (whole variables' value references instead of indices;
+//! per element through `fmi3GetVariableDependencies`), the state
 //! derivatives `der(p)`, `der(v)`, `der(y_m)`, … in the order of the continuous states, the same
 //! initial unknowns, and the event indicators `z`.
 
@@ -318,13 +319,11 @@ fn write_structure<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
         .write_inner_content(|w| {
             for v in &outputs {
                 let vr = v.vr.to_string();
-                // the inputs of direct feedthrough, in the table's order; "" = none: a function
-                // of the state only
-                let deps: Vec<String> = v
-                    .family()
-                    .map_or(&[][..], |f| f.feedthrough)
+                // the inputs of direct feedthrough and the continuous states (Model
+                // Exchange's knowns), ascending; "" = a function of neither
+                let deps: Vec<String> = v3::output_dependency_vrs(v)
                     .iter()
-                    .map(|&u| v3::vr_of(u).to_string())
+                    .map(u32::to_string)
                     .collect();
                 let deps = deps.join(" ");
                 w.create_element("Output")

@@ -25,8 +25,11 @@
 //! - `N` (an output constant in FMI 2.0, where a constant parameter is illegal) is a
 //!   `structuralParameter`, `fixed`, `initial="exact"`.
 
-use crate::model::params::MAX_LINKS;
-use crate::variables::{Causality, Family, Initial, Shape, Var, VarType, Variability, FAMILIES};
+use crate::model::params::{DEFAULT_LINKS, MAX_LINKS};
+use crate::variables::{
+    state_dependencies, Causality, Family, Initial, Shape, Table, Var, VarType, Variability,
+    FAMILIES,
+};
 
 /// Value reference of `N_joints`, outside the family indices (the table has far fewer than
 /// 1000 families; a test checks it).
@@ -379,25 +382,67 @@ pub fn inputs() -> impl Iterator<Item = Variable3> {
         .filter(|v| v.family().is_some_and(|f| f.causality == Causality::Input))
 }
 
-/// The dependencies of output `v` at a communication point for `n` links, as `(element of v,
-/// input vr, element of the input)`: every element of an output depends on every element of
-/// each input its family names as direct feedthrough (`Family::feedthrough`); an output with
-/// none depends on no input (a function of the state). The XML's `<Output dependencies>` lists
-/// the same inputs, whole.
-pub fn output_dependencies(v: &Variable3, n: usize) -> Vec<(usize, u32, usize)> {
+/// The most `(element, known)` pairs [`output_dependencies`] lists for one output: enough for
+/// every output at `N` = 10^6 but `y_exact` (whose element `k` depends on the first `k + 1`
+/// node heights, N²/2 pairs in all), so that no request makes the FMU allocate gigabytes or
+/// count for minutes.
+pub const MAX_DEPENDENCY_PAIRS: usize = 1 << 22;
+
+/// The dependencies of output `v` for `n` links, per element, as `(element of v, known vr,
+/// element of the known)` (elements 1-based for arrays, 0 for scalars): for each element, every
+/// element of each input its family names as direct feedthrough (`Family::feedthrough`), then
+/// the continuous states it is computed from — the knowns of Model Exchange, and the same
+/// states FMI 2.0's `<Unknown dependencies>` names ([`crate::variables::state_dependencies`]),
+/// element by element. An output of neither (a running maximum, a constant) depends on none.
+/// `Err(count)` when there are more than [`MAX_DEPENDENCY_PAIRS`] (`count` the pairs found
+/// before giving up).
+pub fn output_dependencies(v: &Variable3, n: usize) -> Result<Vec<(usize, u32, usize)>, usize> {
     let Some(f) = v.family().filter(|_| v.is_output()) else {
-        return Vec::new();
+        return Ok(Vec::new());
     };
+    let table = Table::new(n);
     let mut out = Vec::new();
     for e in v.element_indices(n) {
         for &input in f.feedthrough {
             let u = by_vr(vr_of(input)).expect("a feedthrough names a family");
-            for ue in u.element_indices(n) {
-                out.push((e, u.vr, ue));
-            }
+            out.extend(u.element_indices(n).map(|ue| (e, u.vr, ue)));
+        }
+        // the FMI 2.0 variable of element e (1-based arrays here, per-node 0-based there)
+        let index = if f.shape == Shape::Scalar {
+            0
+        } else {
+            e - 1 + f.shape.first_index()
+        };
+        let scalar = table
+            .by_vr(table.vr_of(f.var, index))
+            .expect("an element of a family is in the table");
+        for s in state_dependencies(&scalar, n) {
+            let state = table.state_variable(s);
+            let element = match state.family.shape {
+                Shape::Scalar => 0,
+                shape => state.index - shape.first_index() + 1,
+            };
+            out.push((e, vr_of(state.family.var), element));
+        }
+        if out.len() > MAX_DEPENDENCY_PAIRS {
+            return Err(out.len());
         }
     }
-    out
+    Ok(out)
+}
+
+/// The knowns output `v` depends on, whole variables (the XML's `<Output dependencies>`, which
+/// does not change with `N`): the value references of [`output_dependencies`] at the default
+/// `N`, ascending.
+pub fn output_dependency_vrs(v: &Variable3) -> Vec<u32> {
+    let mut vrs: Vec<u32> = output_dependencies(v, DEFAULT_LINKS)
+        .expect("the default beam's dependencies are few")
+        .into_iter()
+        .map(|(_, vr, _)| vr)
+        .collect();
+    vrs.sort_unstable();
+    vrs.dedup();
+    vrs
 }
 
 #[cfg(test)]
@@ -417,6 +462,27 @@ mod tests {
         assert_eq!(vr_of(Var::Time), 0);
         assert_eq!(vr_of(Var::N), 1);
         assert!(by_vr(FAMILIES.len() as u32).is_none());
+    }
+
+    #[test]
+    fn per_element_dependencies_are_counted_and_bounded() {
+        let y_exact = by_vr(vr_of(Var::YExact)).unwrap();
+        // element k depends on the k + 1 node heights p[0..=k] and on no input:
+        // sum over k = 1..=N of (k + 1) = N (N + 3) / 2 pairs
+        let n = 100;
+        let deps = output_dependencies(&y_exact, n).unwrap();
+        assert_eq!(deps.len(), n * (n + 3) / 2);
+        let p = vr_of(Var::P);
+        assert!(deps.iter().all(|&(k, vr, e)| vr == p && e <= k + 1));
+        // 5e7 pairs at N = 10^4: refused, not allocated
+        assert!(output_dependencies(&y_exact, 10_000).is_err());
+        // a_tip: the four inputs, every node height and velocity, y_m, v_m and y_H
+        let a_tip = by_vr(vr_of(Var::ATip)).unwrap();
+        let n = 100_000;
+        assert_eq!(
+            output_dependencies(&a_tip, n).unwrap().len(),
+            4 + 2 * (n + 1) + 3
+        );
     }
 
     #[test]

@@ -669,7 +669,10 @@ impl World {
                     .iter()
                     .filter(|v| v.family().is_some_and(|f| f.causality == Causality::Input))
                     .count();
-                assert_eq!(count, inputs);
+                // a_tip: every input, and (Model Exchange's knowns) every node height and
+                // velocity, y_m, v_m and y_H of the instance's N
+                let n = self.model.as_ref().map_or(6, |m| m.n as usize);
+                assert_eq!(count, inputs + 2 * (n + 1) + 3);
                 let (mut e, mut ind, mut ei, mut kinds) = (
                     vec![9; count],
                     vec![0; count],

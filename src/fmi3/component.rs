@@ -392,7 +392,16 @@ impl Component3 {
     pub fn dependencies(&self, vr: u32) -> CallResult<Vec<(usize, u32, usize)>> {
         let v = v3::by_vr(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
         match v.family() {
-            Some(_) if v.is_output() => Ok(v3::output_dependencies(&v, self.core.n)),
+            Some(_) if v.is_output() => v3::output_dependencies(&v, self.core.n).map_err(|_| {
+                format!(
+                    "{} (vr {vr}) has more than {} per-element dependencies at N = {}, more \
+                     than this FMU lists: it depends on the whole known variables its \
+                     ModelStructure <Output> names",
+                    v.name(),
+                    v3::MAX_DEPENDENCY_PAIRS,
+                    self.core.n
+                )
+            }),
             _ => Err(format!(
                 "{} (vr {vr}) is a {}, not an output: ModelStructure gives dependencies of the \
                  outputs (the initial unknowns may depend on every parameter and input)",

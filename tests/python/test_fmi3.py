@@ -270,26 +270,53 @@ def test_fmu_state_serialization_round_trips_and_refuses_corruption_and_another_
         assert "the state is for N = 10 links, this instance is configured with N = 6" in msg, msg
 
 
-def test_variable_dependencies_agree_with_the_model_structure(fmu3):
+def test_variable_dependencies_agree_with_the_model_structure(fmu3, build_fmu):
+    """fmi3GetVariableDependencies, element by element, names exactly the knowns FMI 2.0's
+    ModelStructure names for the same variable of a beam of the same N (the inputs of direct
+    feedthrough and the continuous states: Model Exchange's knowns), and the XML's whole-variable
+    ``<Output dependencies>`` is the union of its elements' knowns."""
+    links = 8
     md = fmu3.model_description
-    with Beam3(fmu3, n=8, name="deps") as b:
+    md2 = read_model_description(str(build_fmu(links)))
+    deps2 = {u.variable.name: {d.name for d in u.dependencies} for u in md2.outputs}
+    by_vr = {v.valueReference: v for v in md.modelVariables}
+    n_nodes = next(v.valueReference for v in md.modelVariables if v.name == "N_nodes")
+
+    def name2(vr: int, element: int) -> str:
+        """The FMI 2.0 name of element ``element`` (1-based; 0 for a scalar) of FMI 3.0 variable
+        ``vr``: per-node arrays count from 0 there, per-link and per-joint ones from 1."""
+        v = by_vr[vr]
+        if not v.dimensions:
+            return v.name
+        first = 0 if v.dimensions[0].valueReference == n_nodes else 1
+        return f"{v.name}[{element - 1 + first}]"
+
+    with Beam3(fmu3, n=links, name="deps") as b:
         fn_n = b.slave._functions["fmi3GetNumberOfVariableDependencies"]
         fn = b.slave._functions["fmi3GetVariableDependencies"]
-        inputs = sorted(v.valueReference for v in md.modelVariables if v.causality == "input")
+        checked_states = 0
         for o in md.outputs:
+            vr = o.variable.valueReference
             count = ctypes.c_size_t()
-            assert fn_n(b.slave.component, o.variable.valueReference, ctypes.byref(count)) == 0
-            deps = o.dependencies or []
-            size = b.size(o.variable.name)
-            assert count.value == size * len(deps), o.variable.name
-            if count.value:
-                n = count.value
+            assert fn_n(b.slave.component, vr, ctypes.byref(count)) == 0
+            n = count.value
+            got: dict[str, set[str]] = {name2(vr, e): set() for e in (
+                [0] if not o.variable.dimensions else range(1, b.size(o.variable.name) + 1))}
+            if n:
                 e_dep, ind = (ctypes.c_size_t * n)(), (ctypes.c_uint32 * n)()
                 e_ind, kinds = (ctypes.c_size_t * n)(), (ctypes.c_int * n)()
-                assert fn(b.slave.component, o.variable.valueReference, e_dep, ind, e_ind, kinds, n) == 0
-                assert sorted(set(ind)) == sorted(d.valueReference for d in deps)
-                assert set(ind) <= set(inputs)
+                assert fn(b.slave.component, vr, e_dep, ind, e_ind, kinds, n) == 0
                 assert set(kinds) == {5}  # fmi3Dependent
+                for k in range(n):
+                    got[name2(vr, e_dep[k])].add(name2(ind[k], e_ind[k]))
+                assert {by_vr[i].valueReference for i in ind} == {
+                    d.valueReference for d in (o.dependencies or [])}, o.variable.name
+            else:
+                assert not o.dependencies, o.variable.name
+            for element, knowns in got.items():
+                assert knowns == deps2[element], element
+                checked_states += sum(1 for k in knowns if k.startswith(("p[", "v[")))
+        assert checked_states > 100  # the states are really there, not only the inputs
         count = ctypes.c_size_t()
         assert fn_n(b.slave.component, b.vr("M0"), ctypes.byref(count)) == STATUS["Error"]
         assert "not an output" in last_error(b)
