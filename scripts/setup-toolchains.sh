@@ -8,6 +8,9 @@
 #     qemu-user                                          runs aarch64 binaries (qemu-aarch64 -L
 #                                                        /usr/aarch64-linux-gnu)
 #     binutils                                           objdump -T / -p of the linux64 binary
+#     libsundials-dev                                    SUNDIALS' CVode, the solver of the C
+#                                                        Model Exchange importer
+#                                                        examples/c/me_cvode.c (issue 16)
 #   rustup targets x86_64-pc-windows-gnu, aarch64-unknown-linux-gnu
 #   zig and cargo-zigbuild (PyPI: ziglang, cargo-zigbuild, pinned in requirements.txt) in .venv,
 #     through scripts/setup.sh: they link the linux binaries against glibc 2.17
@@ -29,6 +32,7 @@ PACKAGES=(
     libc6-dev-arm64-cross
     binutils-aarch64-linux-gnu
     binutils
+    libsundials-dev
 )
 RUST_TARGETS=(x86_64-pc-windows-gnu aarch64-unknown-linux-gnu)
 

@@ -2,7 +2,9 @@
 //! the official FMI 2.0.1 headers (`examples/c/fmi_signatures.c`), and the packaged FMU run by a
 //! minimal C importer that `dlopen`s it (`examples/c/fmi_importer.c`); the same FMU integrated
 //! through its Model Exchange interface by a C importer with a fixed-step RK4 and event location
-//! (`examples/c/me_importer.c`), against the located Rust core.
+//! (`examples/c/me_importer.c`), against the located Rust core; and the same interface driven by
+//! SUNDIALS' CVode with the FMU's analytic Jacobian (`examples/c/me_cvode.c`, also the
+//! benchmark of Model Exchange against Co-Simulation).
 //!
 //! The official headers are vendored verbatim in `examples/c/fmi2/` (FMPy 0.3.32's
 //! `fmpy/c-code/`, 2-clause BSD): the check then needs no Python environment. When the project
@@ -321,4 +323,72 @@ fn a_c_model_exchange_importer_reproduces_the_located_core() {
     assert!((events[0] - 0.225).abs() < 1e-3, "{events:?}");
     assert!(events.windows(2).all(|w| w[0] < w[1]), "{events:?}");
     eprintln!("C ME importer vs located core: {worst:e} m, events at {events:?}");
+}
+
+#[test]
+fn cvode_on_the_model_exchange_interface_reproduces_the_located_core() {
+    // SUNDIALS comes from Debian's libsundials-dev (scripts/setup-toolchains.sh)
+    if !Path::new("/usr/include/cvode/cvode.h").is_file() {
+        panic!("libsundials-dev is not installed: run scripts/setup-toolchains.sh");
+    }
+    let libs = [
+        "-lsundials_cvode",
+        "-lsundials_nvecserial",
+        "-lsundials_sunmatrixdense",
+        "-ldl",
+        "-lm",
+    ];
+    let include = include(&root().join("examples/c/fmi2"));
+    let mut flags = vec![include.as_str(), "-Wl,--no-as-needed"];
+    flags.extend(libs);
+    let Some(exe) = build(Lang::C, "me_cvode.c", "me_cvode", false, &flags) else {
+        return;
+    };
+    let dir = unpacked_fmu("fmu-me-cvode");
+    let out = run(&exe, &[dir.to_str().unwrap(), "1e-10"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(field(&text, "failures"), 0.0, "{text}");
+    assert_eq!(field(&text, "log_errors"), 0.0, "{text}");
+    // the states and indicators it read from <Derivatives> and numberOfEventIndicators
+    assert_eq!(
+        field(&text, "nx") as usize,
+        sstruct::integrate::exchange::continuous_state_count(6)
+    );
+    assert_eq!(
+        field(&text, "nz") as usize,
+        sstruct::integrate::exchange::event_indicator_count(6)
+    );
+    let samples = pairs(&text, "y_tip");
+    assert_eq!(samples.len(), 1001, "y_tip every 1 ms from 0 to 1 s");
+    // CVode's own error control at rtol 1e-10 (atol 1e-10 x the nominals, 1 mm for heights:
+    // 1e-13 m): its global error over the rig's second is a few 1e-10 m (4e-10 m measured by
+    // the benchmark); 1e-7 m is the issue's bound for an ME run against the located core, and
+    // a missed or misplaced cable switch moves the tip by millimetres
+    let (worst, located) = common::located::difference_to_located_core(&samples);
+    assert!(worst <= 1e-7, "y_tip differs by up to {worst:e} m");
+    let events: Vec<f64> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("event "))
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(events.len() as u64, located, "{events:?}");
+    // every switch where the located core has one: CVode's root finder works to about
+    // 100 ulp of t on its interpolant, which is 1e-10 m accurate on an indicator crossing at
+    // order 1 m/s, so 1e-6 s (the issue's bound) is far from tight
+    let want = common::located::located_switch_times(1.0);
+    assert_eq!(events.len(), want.len(), "{events:?} vs {want:?}");
+    let worst_t = events
+        .iter()
+        .zip(&want)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(worst_t <= 1e-6, "switches {events:?} vs located {want:?}");
+    // the Jacobian came from fmi2GetDirectionalDerivative (CVode's own difference quotients
+    // are not configured), and it was used
+    assert!(field(&text, "jacobians") >= 1.0, "{text}");
+    eprintln!(
+        "CVode ME importer vs located core: {worst:e} m, switch times within {worst_t:e} s, \
+         {} steps",
+        field(&text, "steps")
+    );
 }

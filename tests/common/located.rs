@@ -22,3 +22,40 @@ pub fn difference_to_located_core(samples: &[(f64, f64)]) -> (f64, u64) {
     }
     (worst, sim.located_events())
 }
+
+/// The rig's switches in the located core over `0 ..= t_end` (s): the instants at which its
+/// count of located events steps up, each bracketed on a 1e-5 s grid (the switches are at
+/// least 1.3 ms apart) and bisected on clones of the simulation to 1e-11 s.
+pub fn located_switch_times(t_end: f64) -> Vec<f64> {
+    const GRID: f64 = 1e-5;
+    let p = Params {
+        impactor: true,
+        locate_events: true,
+        ..Params::defaults(6)
+    };
+    let mut sim = Simulation::new(p, Loads::default(), 0.0).unwrap();
+    let mut times = Vec::new();
+    let steps = (t_end / GRID).round() as u64;
+    for k in 1..=steps {
+        let (t0, t1) = ((k - 1) as f64 * GRID, k as f64 * GRID);
+        let before = sim.located_events();
+        let mut next = sim.clone();
+        next.advance_to(t1).unwrap();
+        if next.located_events() > before {
+            let (mut lo, mut hi) = (t0, t1);
+            while hi - lo > 1e-11 {
+                let mid = 0.5 * (lo + hi);
+                let mut probe = sim.clone();
+                probe.advance_to(mid).unwrap();
+                if probe.located_events() > before {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            times.push(hi);
+        }
+        sim = next;
+    }
+    times
+}
