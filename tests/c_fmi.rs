@@ -270,6 +270,21 @@ fn pairs(text: &str, key: &str) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// An ME importer's run of the default beam (N = 6) without a failed call or an error logged,
+/// with the FMU's numbers of continuous states and event indicators.
+fn assert_clean_me_run(text: &str) {
+    assert_eq!(field(text, "failures"), 0.0, "{text}");
+    assert_eq!(field(text, "log_errors"), 0.0, "{text}");
+    assert_eq!(
+        field(text, "nx") as usize,
+        sstruct::integrate::exchange::continuous_state_count(6)
+    );
+    assert_eq!(
+        field(text, "nz") as usize,
+        sstruct::integrate::exchange::event_indicator_count(6)
+    );
+}
+
 #[test]
 fn a_c_model_exchange_importer_reproduces_the_located_core() {
     let Some(exe) = build(
@@ -286,17 +301,8 @@ fn a_c_model_exchange_importer_reproduces_the_located_core() {
     let dir = unpacked_fmu("fmu-me-importer");
     let out = run(&exe, &[dir.to_str().unwrap()]);
     let text = String::from_utf8_lossy(&out.stdout);
-    assert_eq!(field(&text, "failures"), 0.0, "{text}");
-    assert_eq!(field(&text, "log_errors"), 0.0, "{text}");
+    assert_clean_me_run(&text);
     assert_eq!(field(&text, "N"), 6.0);
-    assert_eq!(
-        field(&text, "nx") as usize,
-        sstruct::integrate::exchange::continuous_state_count(6)
-    );
-    assert_eq!(
-        field(&text, "nz") as usize,
-        sstruct::integrate::exchange::event_indicator_count(6)
-    );
     assert!(text.contains(&format!("guid {}\n", sstruct::description::guid(6))));
     assert_eq!(field(&text, "steps"), 30_000.0, "{text}");
     assert!((field(&text, "t_end") - 0.3).abs() < 1e-12, "{text}");
@@ -347,17 +353,8 @@ fn cvode_on_the_model_exchange_interface_reproduces_the_located_core() {
     let dir = unpacked_fmu("fmu-me-cvode");
     let out = run(&exe, &[dir.to_str().unwrap(), "1e-10"]);
     let text = String::from_utf8_lossy(&out.stdout);
-    assert_eq!(field(&text, "failures"), 0.0, "{text}");
-    assert_eq!(field(&text, "log_errors"), 0.0, "{text}");
     // the states and indicators it read from <Derivatives> and numberOfEventIndicators
-    assert_eq!(
-        field(&text, "nx") as usize,
-        sstruct::integrate::exchange::continuous_state_count(6)
-    );
-    assert_eq!(
-        field(&text, "nz") as usize,
-        sstruct::integrate::exchange::event_indicator_count(6)
-    );
+    assert_clean_me_run(&text);
     let samples = pairs(&text, "y_tip");
     assert_eq!(samples.len(), 1001, "y_tip every 1 ms from 0 to 1 s");
     // CVode's own error control at rtol 1e-10 (atol 1e-10 x the nominals, 1 mm for heights:
