@@ -13,7 +13,7 @@
 //! | GUID | u32 length + UTF-8 bytes |
 //! | time (s) | f64 |
 //! | FMI state code ([`MachineState::code`]) | u8 |
-//! | state vector: count (0 before initialisation, else `2(N+1)+9`, [`crate::model::chain::Layout`]) + values | u64 + f64 × count |
+//! | state vector: count (0 before initialisation, else `2(N+1)+15`, [`crate::model::chain::Layout`], plus `N` with the robot on: its reference `F_hold`, `alpha_i(0)`, [`Simulation::saved_state`]) + values | u64 + f64 × count |
 //! | parameters: count + values, every non-constant parameter in value-reference order (Booleans 0/1) | u64 + f64 × count |
 //! | inputs: count + values, in value-reference order (may be non-finite, as set) | u64 + f64 × count |
 //! | start time of the beam (s) | f64 |
@@ -26,7 +26,8 @@
 //!
 //! Version history: 1, the first release (state vector `2(N+1)+4`); 2, issue 11 (the body
 //! region's `y_H`, `v_H` and the running maxima `F_c_max`, `theta_max`, `alpha_max` in the state
-//! vector; the inputs `y_base`, `theta_base`). A version-1 record is refused by its version.
+//! vector; the inputs `y_base`, `theta_base`); 3, issue 18 (the robot's six states and its
+//! reference). An older record is refused by its version.
 
 pub use super::machine::MachineState;
 use super::session::Experiment;
@@ -38,7 +39,7 @@ use crate::variables::{Causality, Table, Variability, Variable};
 /// First bytes of every serialized state.
 pub const MAGIC: [u8; 8] = *b"SSTRUCT\0";
 /// Current format version.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 /// Everything an instance's future depends on: the beam (parameters, inputs, simulation
 /// state, time) and the FMI state, experiment and last successful time. Not the logger, the
 /// instance name or the debug-logging settings, which belong to the instance.
@@ -128,7 +129,7 @@ pub fn serialize<S: MachineState>(s: &Snapshot<S>, guid: &str) -> Result<Vec<u8>
     w.0.extend_from_slice(guid.as_bytes());
     w.f64(inst.time());
     w.u8(s.state.code());
-    w.reals(inst.simulation().map_or(&[][..], Simulation::state));
+    w.reals(&inst.simulation().map_or_else(Vec::new, Simulation::saved_state));
     w.reals(&params);
     w.reals(&inputs);
     w.f64(inst.t_start());
@@ -285,8 +286,10 @@ pub fn deserialize<S: MachineState>(
         return Err(format!("invalid FMI state code {code}"));
     };
     let mut inst = Instance::from_defaults(defaults.clone());
+    // the state vector's length depends on whether the robot is on (its reference follows
+    // the state, Simulation::saved_state): both lengths are read, the parameters decide below
     let dim = crate::model::chain::Layout { n }.dim();
-    let x = r.reals("state vector", &[0, dim])?;
+    let x = r.reals("state vector", &[0, dim, dim + n])?;
     let table = inst.table().clone();
     let params: Vec<Variable> = saved_parameters(&table).collect();
     let values = r.reals("parameters", &[params.len()])?;

@@ -4,7 +4,8 @@
 //!
 //! The continuous states are the state vector without the three running maxima, in the same
 //! order ([`crate::model::layout::Layout`]): `p_0 … p_N, v_0 … v_N, y_m, v_m, E_diss, W_ext,
-//! y_H, v_H` — `2 (N + 1) + 6` values. The maxima jump between steps, so an importer must not
+//! y_H, v_H`, then the robot's `y_R, v_R, W_drive, v_cmd, c_R, t_R` (issue 18) —
+//! `2 (N + 1) + 12` values. The maxima jump between steps, so an importer must not
 //! integrate them: they are raised at every completed integrator step and at events (sampled
 //! there, where Co-Simulation samples them at every RK4 substep). The mode (each piecewise
 //! law's regime) is discrete state: it holds between events and changes only in
@@ -27,15 +28,35 @@ pub const EVENT_TIME_TOLERANCE: f64 = 1e-9;
 /// Number of running maxima at the end of the state vector, not exchanged.
 const MAXIMA: usize = 3;
 
-/// Number of continuous states of a beam of `n` links, `2 (n + 1) + 6`.
+/// Number of continuous states of a beam of `n` links, `2 (n + 1) + 12`.
 pub fn continuous_state_count(n: usize) -> usize {
     Layout { n }.dim() - MAXIMA
 }
 
-/// Number of event indicators of a beam of `n` links, `n + 2` (see
+/// Where the running maxima sit in the state vector: the continuous states are the state
+/// vector before them and after them.
+fn maxima_start(n: usize) -> usize {
+    Layout { n }.f_c_max()
+}
+
+/// Copies the continuous states (the state vector without the maxima) of `x` into `out`.
+fn gather(n: usize, x: &[f64], out: &mut [f64]) {
+    let (a, b) = (maxima_start(n), maxima_start(n) + MAXIMA);
+    out[..a].copy_from_slice(&x[..a]);
+    out[a..continuous_state_count(n)].copy_from_slice(&x[b..]);
+}
+
+/// Writes the continuous states `xs` into the state vector `x`, the maxima untouched.
+fn scatter(n: usize, xs: &[f64], x: &mut [f64]) {
+    let (a, b) = (maxima_start(n), maxima_start(n) + MAXIMA);
+    x[..a].copy_from_slice(&xs[..a]);
+    x[b..].copy_from_slice(&xs[a..continuous_state_count(n)]);
+}
+
+/// Number of event indicators of a beam of `n` links, `n + 4` (see
 /// [`crate::model::chain::Chain::event_indicators`]).
 pub fn event_indicator_count(n: usize) -> usize {
-    n + 2
+    n + 4
 }
 
 /// The nominal magnitudes of the continuous states of a beam with parameters `p` into `out`
@@ -57,6 +78,14 @@ pub fn nominals(p: &Params, out: &mut [f64]) {
     out[lay.w_ext()] = energy;
     out[lay.y_h()] = length;
     out[lay.v_h()] = speed.max(p.v_h.abs());
+    // the robot's block, in the exchange order (after the maxima's place)
+    let r = maxima_start(n);
+    out[r] = length;
+    out[r + 1] = speed.max(p.v_r);
+    out[r + 2] = energy;
+    out[r + 3] = speed.max(p.v_r);
+    out[r + 4] = 1.0;
+    out[r + 5] = 1.0;
 }
 
 /// Why a continuous state from the importer was refused.
@@ -94,15 +123,14 @@ impl std::fmt::Display for StateError {
 impl std::error::Error for StateError {}
 
 impl Simulation {
-    /// Number of continuous states, `2 (N + 1) + 6`.
+    /// Number of continuous states, `2 (N + 1) + 12`.
     pub fn continuous_state_count(&self) -> usize {
         continuous_state_count(self.params.n)
     }
 
     /// The continuous states into `out` (m, m/s, J; [`continuous_state_count`] values).
     pub fn continuous_states(&self, out: &mut [f64]) {
-        let m = self.continuous_state_count();
-        out[..m].copy_from_slice(&self.x[..m]);
+        gather(self.params.n, &self.x, out);
     }
 
     /// Sets the continuous states from the importer, refusing a wrong length or a non-finite
@@ -118,7 +146,7 @@ impl Simulation {
         if let Some((index, &value)) = xs.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return Err(StateError::NonFinite { index, value });
         }
-        self.x[..m].copy_from_slice(xs);
+        scatter(self.params.n, xs, &mut self.x);
         Ok(())
     }
 
@@ -130,13 +158,13 @@ impl Simulation {
     pub fn continuous_derivatives(&self, scratch: &mut [f64], out: &mut [f64]) {
         self.chain
             .derivative_in(&self.x, self.loads, &self.regimes, scratch);
-        let m = self.continuous_state_count();
-        out[..m].copy_from_slice(&scratch[..m]);
+        gather(self.params.n, scratch, out);
     }
 
     /// The event indicators in the held mode into `out` ([`event_indicator_count`] values).
     pub fn event_indicators(&self, out: &mut [f64]) {
-        self.chain.event_indicators(&self.x, &self.regimes, out)
+        self.chain
+            .event_indicators_under(&self.x, self.loads, &self.regimes, out)
     }
 
     /// At an event: the mode the state is entering ([`crate::model::chain::Chain::regimes_entering`]
@@ -146,8 +174,13 @@ impl Simulation {
         let old = self.regimes.clone();
         let mut dx = vec![0.0; self.x.len()];
         self.chain.derivative(&self.x, self.loads, &mut dx);
-        self.chain
-            .regimes_entering(&self.x, &dx, EVENT_TIME_TOLERANCE, &mut self.regimes);
+        self.chain.regimes_entering_under(
+            &self.x,
+            &dx,
+            EVENT_TIME_TOLERANCE,
+            self.loads,
+            &mut self.regimes,
+        );
         maxima::update(&self.chain, &mut self.x);
         old != self.regimes
     }
@@ -177,10 +210,10 @@ impl Simulation {
         scratch: &mut [f64],
         out: &mut [f64],
     ) {
-        let (m, dim) = (self.continuous_state_count(), self.x.len());
+        let (n, dim) = (self.params.n, self.x.len());
         let (dir, res) = scratch.split_at_mut(dim);
-        dir[..m].copy_from_slice(&dx[..m]);
-        dir[m..].iter_mut().for_each(|v| *v = 0.0);
+        dir.iter_mut().for_each(|v| *v = 0.0);
+        scatter(n, dx, dir);
         jacobian::directional_derivative(
             &self.chain,
             &self.x,
@@ -190,17 +223,17 @@ impl Simulation {
             du,
             &mut res[..dim],
         );
-        out[..m].copy_from_slice(&res[..m]);
+        gather(n, &res[..dim], out);
     }
 
     /// `Jᵀ · w` for weights `w` on the continuous states' derivatives: the state part into
     /// `out` ([`continuous_state_count`] values) and the input part returned; `scratch` as for
     /// [`Simulation::directional_derivative`]. See [`jacobian::adjoint_derivative`].
     pub fn adjoint_derivative(&self, w: &[f64], scratch: &mut [f64], out: &mut [f64]) -> Loads {
-        let (m, dim) = (self.continuous_state_count(), self.x.len());
+        let (n, dim) = (self.params.n, self.x.len());
         let (weights, res) = scratch.split_at_mut(dim);
-        weights[..m].copy_from_slice(&w[..m]);
-        weights[m..].iter_mut().for_each(|v| *v = 0.0);
+        weights.iter_mut().for_each(|v| *v = 0.0);
+        scatter(n, w, weights);
         let du = jacobian::adjoint_derivative(
             &self.chain,
             &self.x,
@@ -209,7 +242,7 @@ impl Simulation {
             weights,
             &mut res[..dim],
         );
-        out[..m].copy_from_slice(&res[..m]);
+        gather(n, &res[..dim], out);
         du
     }
 }

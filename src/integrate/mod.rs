@@ -34,6 +34,17 @@ pub fn substeps(h: f64, h_max: f64) -> u64 {
     }
 }
 
+/// Length of [`Simulation::saved_state`] for `params`: the state vector's, plus `N` (`F_hold`
+/// and the `N − 1` joint angles at t = 0) with the robot on.
+pub fn saved_state_len(params: &Params) -> usize {
+    let dim = crate::model::layout::Layout { n: params.n }.dim();
+    if params.robot {
+        dim + params.n
+    } else {
+        dim
+    }
+}
+
 /// Longest interval (s) within [`MAX_STEP_WORK`] for `nodes` nodes and substep `h_int` (s).
 pub fn max_interval(nodes: u64, h_int: f64) -> f64 {
     (MAX_STEP_WORK / nodes.max(1)) as f64 * h_int
@@ -183,7 +194,7 @@ impl Simulation {
                 return Err(InitError::NonFiniteInput(name, v));
             }
         }
-        let chain = Chain::new(&params)?;
+        let mut chain = Chain::new(&params)?;
         let limit = rk4_stability_limit(&chain);
         if params.h_int > limit {
             return Err(ParamError::StepTooLarge {
@@ -202,9 +213,26 @@ impl Simulation {
         let mut x = vec![0.0; lay.dim()];
         x[..=n].copy_from_slice(&p);
         x[lay.y_m()] = p[n] - params.l_d + params.drop_height;
-        // the body region starts d_H above the tip, approaching at v_H (at rest when off)
+        // the body region starts d_H above the tip, approaching at v_H (at rest when off, and
+        // when backed by a wall)
         x[lay.y_h()] = p[n] + params.d_h;
-        x[lay.v_h()] = if params.contact { -params.v_h } else { 0.0 };
+        x[lay.v_h()] = if params.contact && !chain.clamped() {
+            -params.v_h
+        } else {
+            0.0
+        };
+        if params.robot {
+            // the robot and the link move together at v_R (issue 18), the joints at their
+            // equilibrium; the sensors' reference is this state
+            x[lay.v()..lay.v() + n + 1].iter_mut().for_each(|v| *v = params.v_r);
+            x[lay.v_r()] = params.v_r;
+            x[lay.v_cmd()] = params.v_r;
+            x[lay.t_r()] = t_start;
+            chain.set_reference(crate::model::robot::Reference {
+                f_hold: chain.base_reaction(&x, loads).0,
+                alpha0: (1..n).map(|i| (p[i + 1] - 2.0 * p[i] + p[i - 1]) / params.l).collect(),
+            });
+        }
         maxima::update(&chain, &mut x);
         let dim = lay.dim();
         Ok(Simulation {
@@ -221,22 +249,31 @@ impl Simulation {
         .with_regimes_sized())
     }
 
-    /// Rebuilds a simulation from a saved state vector, time and inputs (FMU state restore);
-    /// the operators are rebuilt from `params`, the state is taken as is.
+    /// Rebuilds a simulation from a saved state ([`Simulation::saved_state`]), time and inputs
+    /// (FMU state restore); the operators are rebuilt from `params`, the state is taken as is.
     pub fn restore(
         params: Params,
-        x: Vec<f64>,
+        mut x: Vec<f64>,
         time: f64,
         loads: Loads,
     ) -> Result<Simulation, InitError> {
-        let chain = Chain::new(&params)?;
+        let mut chain = Chain::new(&params)?;
         let dim = chain.layout().dim();
-        if x.len() != dim || !x.iter().all(|v| v.is_finite()) || !time.is_finite() {
+        let saved = saved_state_len(&params);
+        if x.len() != saved || !x.iter().all(|v| v.is_finite()) || !time.is_finite() {
             return Err(InitError::Param(ParamError::WrongLength {
                 name: "state",
-                expected: dim,
+                expected: saved,
                 got: x.len(),
             }));
+        }
+        if params.robot {
+            // the robot's reference follows the state vector: F_hold, then alpha_i(0)
+            let reference = x.split_off(dim);
+            chain.set_reference(crate::model::robot::Reference {
+                f_hold: reference[0],
+                alpha0: reference[1..].to_vec(),
+            });
         }
         Ok(Simulation {
             params,
@@ -252,9 +289,23 @@ impl Simulation {
         .with_regimes_sized())
     }
 
+    /// Everything [`Simulation::restore`] needs besides the parameters, time and inputs: the
+    /// state vector, and with the robot on its reference (`F_hold`, then `alpha_i(0)`), which
+    /// is fixed at the start and not a state ([`saved_state_len`] values).
+    pub fn saved_state(&self) -> Vec<f64> {
+        let mut s = self.x.clone();
+        if self.params.robot {
+            let r = self.chain.reference();
+            s.push(r.f_hold);
+            s.extend_from_slice(&r.alpha0);
+        }
+        s
+    }
+
     /// Sizes the regimes once (the end stops' vector), so that no advance allocates.
     fn with_regimes_sized(mut self) -> Simulation {
-        self.chain.regimes_at(&self.x, &mut self.regimes);
+        self.chain
+            .regimes_under(&self.x, self.loads, &mut self.regimes);
         self
     }
 
@@ -362,7 +413,8 @@ impl Simulation {
         // the mode a reader of the state derivatives (the `der(...)` variables) sees: the laws'
         // own at the state reached (the plain scheme keeps none, the located one that of its
         // last piece); the next advance starts from the same either way
-        self.chain.regimes_at(&self.x, &mut self.regimes);
+        self.chain
+            .regimes_under(&self.x, self.loads, &mut self.regimes);
         self.time = t_end;
         Ok(n_sub)
     }

@@ -27,6 +27,7 @@
 use super::cable::{Cable, CableRegime};
 use super::joint::{JointLaw, Joints};
 use super::params::{ParamError, Params};
+use super::robot::{Reference, Robot, RobotRegime, RobotState};
 use super::tridiag::MassSolver;
 
 pub use super::cable::Impactor;
@@ -64,6 +65,11 @@ pub struct Chain {
     contact: Option<Contact>,
     /// The joints' end stops.
     stops: EndStops,
+    /// The body region backed by a rigid wall (`clamped`, issue 18): `y_H` does not move.
+    clamped: bool,
+    /// The robot at the clamp (issue 18), and what its sensors compare with.
+    robot: Option<Robot>,
+    reference: Reference,
 }
 
 impl Chain {
@@ -121,7 +127,91 @@ impl Chain {
                 k_h: p.k_h,
             }),
             stops: EndStops::new(&p.alpha_stop, p.k_stop),
+            clamped: p.contact && p.clamped,
+            robot: p.robot.then_some(Robot {
+                m_r: p.m_r,
+                v_r: p.v_r,
+                omega_r: p.omega_r,
+                f_r_max: p.f_r_max,
+                f_detect: p.f_detect,
+                alpha_detect: p.alpha_detect,
+                t_react: p.t_react,
+                a_brake: p.a_brake,
+            }),
+            reference: Reference {
+                f_hold: 0.0,
+                alpha0: vec![0.0; n - 1],
+            },
         })
+    }
+
+    /// The robot at the clamp, if switched on (issue 18).
+    pub fn robot(&self) -> Option<&Robot> {
+        self.robot.as_ref()
+    }
+
+    /// What the robot's sensors compare with (`F_base(0)`, `alpha_i(0)`).
+    pub fn reference(&self) -> &Reference {
+        &self.reference
+    }
+
+    /// Fixes the robot's reference: `F_hold = F_base(0)` (N) and the joint angles at t = 0
+    /// (rad); set by the simulation at its start (and restored with a saved state).
+    pub fn set_reference(&mut self, reference: Reference) {
+        self.reference = reference;
+    }
+
+    /// Whether the body region is backed by a rigid wall (`clamped` with the contact on).
+    pub fn clamped(&self) -> bool {
+        self.clamped
+    }
+
+    /// The inputs with the ground springs' anchor where the robot has taken it: `y_base + y_R`
+    /// (m) with the robot on, `loads` unchanged otherwise (issue 18; the one coupling of the
+    /// robot to the link besides the reaction `F_base`).
+    #[inline]
+    pub fn anchored(&self, x: &[f64], loads: Loads) -> Loads {
+        match self.robot {
+            Some(_) => Loads {
+                y_base: loads.y_base + x[self.layout().y_r()],
+                ..loads
+            },
+            None => loads,
+        }
+    }
+
+    /// The robot's continuous states at `x`.
+    #[inline]
+    pub fn robot_state(&self, x: &[f64]) -> RobotState {
+        let lay = self.layout();
+        RobotState {
+            y_r: x[lay.y_r()],
+            v_r: x[lay.v_r()],
+            v_cmd: x[lay.v_cmd()],
+            c_r: x[lay.c_r()],
+        }
+    }
+
+    /// The robot's detection margin at `x` (see [`Robot::detection_margin`]); −1 without it.
+    #[inline]
+    pub fn detection_margin(&self, x: &[f64], loads: Loads) -> f64 {
+        match &self.robot {
+            Some(r) => {
+                let f_base = self.base_reaction(x, loads).0;
+                let alphas = (0..self.n - 1).map(|i| self.alpha(x, i));
+                r.detection_margin(f_base, alphas, &self.reference)
+            }
+            None => -1.0,
+        }
+    }
+
+    /// The robot's regimes at `x` by its sign tests (default without the robot).
+    #[inline]
+    pub fn robot_regime(&self, x: &[f64], loads: Loads) -> RobotRegime {
+        match &self.robot {
+            Some(r) => r.regime(&self.robot_state(x), self.detection_margin(x, loads)),
+            None => RobotRegime::default(),
+        }
     }
 
     /// Number of links `N`.
@@ -379,7 +469,7 @@ impl Chain {
     /// bending moment at the clamp.
     pub fn base_reaction(&self, x: &[f64], loads: Loads) -> (f64, f64) {
         let theta_1 = (x[1] - x[0]) * self.inv_l;
-        self.ground.reaction(x[0], theta_1, loads)
+        self.ground.reaction(x[0], theta_1, self.anchored(x, loads))
     }
 
     /// Contact force `F_c` (N, ≥ 0) at state `x`; 0 without the body region.
@@ -446,8 +536,17 @@ impl Chain {
     }
 
     /// The regimes the laws give at state `x` (their sign tests); sizes `regimes.stops` once.
+    /// The robot's force sensor reads `F_base` with the base input at 0; see
+    /// [`Chain::regimes_under`].
     pub fn regimes_at(&self, x: &[f64], regimes: &mut Regimes) {
+        self.regimes_under(x, Loads::default(), regimes)
+    }
+
+    /// [`Chain::regimes_at`] under the inputs `loads` (the robot's force sensor reads `F_base`,
+    /// which the base input `y_base` moves).
+    pub fn regimes_under(&self, x: &[f64], loads: Loads, regimes: &mut Regimes) {
         let (n, lay) = (self.n, self.layout());
+        regimes.robot = self.robot_regime(x, loads);
         regimes.cable = match &self.impactor {
             Some(imp) => {
                 let c = self.cable(x);
@@ -475,7 +574,19 @@ impl Chain {
     /// the guard it has just crossed reads ≥ 0 again and the switch is lost. Away from every
     /// switch (the state more than `dt` from it) it is exactly `regimes_at`.
     pub fn regimes_entering(&self, x: &[f64], dx: &[f64], dt: f64, regimes: &mut Regimes) {
-        self.regimes_at(x, regimes);
+        self.regimes_entering_under(x, dx, dt, Loads::default(), regimes)
+    }
+
+    /// [`Chain::regimes_entering`] under the inputs `loads` (see [`Chain::regimes_under`]).
+    pub fn regimes_entering_under(
+        &self,
+        x: &[f64],
+        dx: &[f64],
+        dt: f64,
+        loads: Loads,
+        regimes: &mut Regimes,
+    ) {
+        self.regimes_under(x, loads, regimes);
         // the side a switching value s is on, or heading to when it is within dt of zero
         let side = |s: f64, s_dot: f64| {
             if s.abs() <= s_dot.abs() * dt {
@@ -523,13 +634,29 @@ impl Chain {
                 };
             }
         }
+        // the robot: its phase guard and its clip's, each a switching value, taken forward by
+        // dt along the motion (a first-order step of the state is enough to pick the side)
+        if self.robot.is_some() {
+            let ahead: Vec<f64> = x.iter().zip(dx).map(|(&xi, &di)| xi + di * dt).collect();
+            let r = self.robot.as_ref().expect("robot on");
+            let now = regimes.robot;
+            let guards_at = |y: &[f64]| r.guards(now, &self.robot_state(y), self.detection_margin(y, loads));
+            let (g_now, g_ahead) = (guards_at(x), guards_at(&ahead));
+            // within dt of a switch whose guard falls: the regime a dt later
+            if g_now.iter().zip(&g_ahead).any(|(&a, &b)| a >= 0.0 && b < 0.0) {
+                regimes.robot = self.robot_regime(&ahead, loads);
+            }
+        }
     }
 
     /// Number of guards [`Chain::guards`] writes: 2 for the impactor's cable, 1 for the contact,
-    /// 1 per joint when any joint has an end stop.
+    /// 1 per joint when any joint has an end stop, 2 for the robot (its phase, its clip).
     pub fn guard_count(&self) -> usize {
         let stops = if self.stops.any() { self.n - 1 } else { 0 };
-        2 * usize::from(self.impactor.is_some()) + usize::from(self.contact.is_some()) + stops
+        2 * usize::from(self.impactor.is_some())
+            + usize::from(self.contact.is_some())
+            + stops
+            + 2 * usize::from(self.robot.is_some())
     }
 
     /// The guards of `regimes` at state `x` into `g` ([`Chain::guard_count`] values, cable,
@@ -538,6 +665,13 @@ impl Chain {
     /// [`Impactor::guards`], [`Contact::guard`], [`EndStops::guard`].
     #[inline]
     pub fn guards(&self, x: &[f64], regimes: &Regimes, g: &mut [f64]) {
+        self.guards_under(x, Loads::default(), regimes, g)
+    }
+
+    /// [`Chain::guards`] under the inputs `loads` (see [`Chain::regimes_under`]); the robot's
+    /// two guards ([`Robot::guards`]) last.
+    #[inline]
+    pub fn guards_under(&self, x: &[f64], loads: Loads, regimes: &Regimes, g: &mut [f64]) {
         let (n, lay) = (self.n, self.layout());
         let mut at = 0;
         if let Some(imp) = &self.impactor {
@@ -554,13 +688,19 @@ impl Chain {
             for i in 0..n - 1 {
                 g[at + i] = self.stops.guard(regimes.stops[i], i, self.alpha(x, i));
             }
+            at += n - 1;
+        }
+        if let Some(r) = &self.robot {
+            let margin = self.detection_margin(x, loads);
+            g[at..at + 2].copy_from_slice(&r.guards(regimes.robot, &self.robot_state(x), margin));
         }
     }
 
     /// Number of event indicators for an importer's root finder (Model Exchange): a fixed
-    /// `N + 2` whatever laws are on — the cable's two, the contact's, one per joint's stop.
+    /// `N + 4` whatever laws are on — the cable's two, the contact's, one per joint's stop, the
+    /// robot's two.
     pub fn event_indicator_count(&self) -> usize {
-        self.n + 2
+        self.n + 4
     }
 
     /// The event indicators at `x` in `regimes` into `z` ([`Chain::event_indicator_count`]
@@ -569,8 +709,18 @@ impl Chain {
     /// is ≥ 0 while the mode holds; one turning negative is an event, after which the mode is
     /// that of the laws there ([`Chain::regimes_at`]) and the indicators are ≥ 0 again.
     pub fn event_indicators(&self, x: &[f64], regimes: &Regimes, z: &mut [f64]) {
+        self.event_indicators_under(x, Loads::default(), regimes, z)
+    }
+
+    /// [`Chain::event_indicators`] under the inputs `loads` (see [`Chain::regimes_under`]):
+    /// `z[N + 2..N + 4]` the robot's phase and clip guards.
+    pub fn event_indicators_under(&self, x: &[f64], loads: Loads, regimes: &Regimes, z: &mut [f64]) {
         let (n, lay) = (self.n, self.layout());
-        z[..n + 2].iter_mut().for_each(|v| *v = 1.0);
+        z[..n + 4].iter_mut().for_each(|v| *v = 1.0);
+        if let Some(r) = &self.robot {
+            let margin = self.detection_margin(x, loads);
+            z[n + 2..n + 4].copy_from_slice(&r.guards(regimes.robot, &self.robot_state(x), margin));
+        }
         if let Some(imp) = &self.impactor {
             let e = x[n] - x[lay.y_m()] - imp.l_d;
             let e_dot = x[lay.v() + n] - x[lay.v_m()];
@@ -624,10 +774,18 @@ impl Chain {
                     Some(r) => c.force_in(r.contact, p[n], y_h),
                 };
                 t_tip += f_c;
-                (v_h, f_c / c.m_h)
+                // backed by a wall (issue 18), the body does not move
+                if self.clamped {
+                    (0.0, 0.0)
+                } else {
+                    (v_h, f_c / c.m_h)
+                }
             }
             None => (0.0, 0.0),
         };
+        // the robot carries the ground springs' anchor (issue 18): y_base + y_R
+        let loads_in = loads;
+        let loads = self.anchored(x, loads);
         let joint_power = if N == 0 {
             let power = self.forces_in(n, p, v, t_tip, loads.m_r, a, regimes);
             self.add_base_forces(loads, a);
@@ -658,6 +816,32 @@ impl Chain {
         dext[5] = dv_h;
         // the running maxima change only between steps (super::maxima, an observer)
         dext[6..9].iter_mut().for_each(|d| *d = 0.0);
+        // the robot (issue 18): pushed by F_base = −k_gnd_l (y_l − y_R − y_base)
+        match &self.robot {
+            Some(r) => {
+                let regime = match regimes {
+                    None => self.robot_regime(x, loads_in),
+                    Some(m) => m.robot,
+                };
+                let f_base = -self.ground.k_gnd_l * (p[0] - loads.y_base);
+                let s = self.robot_state(x);
+                dext[9..15].copy_from_slice(&r.rates_in(regime, &s, f_base, self.reference.f_hold));
+            }
+            None => dext[9..15].iter_mut().for_each(|d| *d = 0.0),
+        }
+    }
+
+    /// The drive force `F_drive` (N, +y) at state `x` under `loads` (0 without the robot); see
+    /// [`Robot::force_in`].
+    pub fn drive_force(&self, x: &[f64], loads: Loads) -> f64 {
+        match &self.robot {
+            Some(r) => {
+                let regime = self.robot_regime(x, loads);
+                let f_base = self.base_reaction(x, loads).0;
+                r.force_in(regime, &self.robot_state(x), f_base, self.reference.f_hold)
+            }
+            None => 0.0,
+        }
     }
 
     /// The cable at state `x` (slack and zero when the impactor is off).
@@ -694,7 +878,7 @@ impl Chain {
             })
             .sum();
         let theta_1 = (p[1] - p[0]) * self.inv_l;
-        let ground = self.ground.potential(p[0], theta_1, loads);
+        let ground = self.ground.potential(p[0], theta_1, self.anchored(x, loads));
         let impactor = match &self.impactor {
             Some(imp) => {
                 let (y_m, v_m) = (x[lay.y_m()], x[lay.v_m()]);
@@ -703,6 +887,15 @@ impl Chain {
             }
             None => 0.0,
         };
+        // the robot (issue 18): its kinetic energy while it moves, what its brakes took when it
+        // stopped, the drive's work
+        let (mut brake, mut drive_work) = (0.0, 0.0);
+        if let Some(r) = &self.robot {
+            let (ke, absorbed) = r.energies(self.robot_regime(x, loads).phase, &self.robot_state(x));
+            kinetic += ke;
+            brake = absorbed;
+            drive_work = x[lay.w_drive()];
+        }
         let (contact_spring, contact_kinetic) = match &self.contact {
             Some(c) => {
                 let v_h = x[lay.v_h()];
@@ -720,8 +913,16 @@ impl Chain {
             impactor,
             contact_spring,
             contact_kinetic,
-            dissipated: x[lay.e_diss()],
-            external_work: x[lay.w_ext()],
+            dissipated: if self.robot.is_some() {
+                x[lay.e_diss()] + brake
+            } else {
+                x[lay.e_diss()]
+            },
+            external_work: if self.robot.is_some() {
+                x[lay.w_ext()] + drive_work
+            } else {
+                x[lay.w_ext()]
+            },
         }
     }
 

@@ -21,9 +21,11 @@ pub struct Energies {
     pub contact_spring: f64,
     /// Kinetic energy of the body region, `½ m_H v_H²` (already counted in `kinetic`).
     pub contact_kinetic: f64,
-    /// Energy dissipated so far by joint and cable damping.
+    /// Energy dissipated so far by joint and cable damping (and, once the robot has stopped, by
+    /// its brakes: its kinetic energy at the stop).
     pub dissipated: f64,
-    /// Work done on the beam so far by the inputs `T_r`, `M_r`.
+    /// Work done on the beam so far by the inputs `T_r`, `M_r` (and by the robot's drive,
+    /// `W_drive`, with the robot on).
     pub external_work: f64,
 }
 

@@ -6,10 +6,14 @@
 //! Each law contributes its tangent: the joints `M_i'(alpha_i) = 2 M0 f/(pi (1 + f² alpha²)) + k`
 //! (Eq. 1), the dampers `c0`, the end stops `k_stop` where engaged, the ground springs, the
 //! cable `k_d`, `c_d` while pulling, the contact `K_H` while compressed; the mass matrix is
-//! constant, so `δa = M⁻¹ δQ`. The running maxima are observers (zero derivative).
+//! constant, so `δa = M⁻¹ δQ`. The running maxima are observers (zero derivative). The robot
+//! (issue 18, [`super::robot`]) moves the ground springs' anchor by `δy_R` and feels
+//! `δF_base = −k_gnd_l (δp_0 − δy_R − δy_base)`; its drive's tangent is `m_R omega_R` on
+//! `δv_cmd − δv_R` while linear, 0 while clipped, and everything of it is frozen once stopped.
 
 use super::cable::CableRegime;
 use super::chain::{Chain, Layout, Loads, Regimes};
+use super::robot::{Drive, Phase};
 use super::stops::StopRegime;
 
 /// `out = J(x; loads, regimes) · dx + ∂f/∂u · du`: the derivative of
@@ -95,7 +99,15 @@ pub fn directional_derivative(
     // ground springs about the anchor, and the anchor's own motion (Eq. 15)
     let g = chain.ground_springs();
     g.add_forces(dp[0], dp[1], inv_l, da);
-    g.add_base_forces(du, inv_l, da);
+    // the anchor is y_base + y_R with the robot on
+    let d_anchor = match chain.robot() {
+        Some(_) => Loads {
+            y_base: du.y_base + dx[lay.y_r()],
+            ..du
+        },
+        None => du,
+    };
+    g.add_base_forces(d_anchor, inv_l, da);
     // tip loads (Eq. 12, 14): T on the tip node, M_r on the last link
     let dmr = du.m_r * inv_l;
     da[n] -= dt_tip + dmr;
@@ -112,6 +124,25 @@ pub fn directional_derivative(
     };
     out_ext[5] = dv_h;
     out_ext[6..9].iter_mut().for_each(|d| *d = 0.0);
+    // the robot: [v_R, (F_drive − F_base)/m_R, F_drive v_R, ramp, clocks]; ramp and clocks
+    // have constant rates
+    out_ext[9..15].iter_mut().for_each(|d| *d = 0.0);
+    if let Some(r) = chain.robot() {
+        if regimes.robot.phase != Phase::Stopped {
+            let s = chain.robot_state(x);
+            let (k_gnd_l, _) = chain.ground();
+            let d_f_base = -k_gnd_l * (dp[0] - dx[lay.y_r()] - du.y_base);
+            let d_f_drive = match regimes.robot.drive {
+                Drive::Linear => r.m_r * r.omega_r * (dx[lay.v_cmd()] - dx[lay.v_r()]),
+                Drive::High | Drive::Low => 0.0,
+            };
+            let f_base = chain.base_reaction(x, loads).0;
+            let f_drive = r.force_in(regimes.robot, &s, f_base, chain.reference().f_hold);
+            out_ext[9] = dx[lay.v_r()];
+            out_ext[10] = (d_f_drive - d_f_base) / r.m_r;
+            out_ext[11] = d_f_drive * s.v_r + f_drive * dx[lay.v_r()];
+        }
+    }
 }
 
 /// The adjoint of [`directional_derivative`]: `dx = Jᵀ w` (the state part) and the input part
@@ -154,6 +185,31 @@ pub fn adjoint_derivative(
         y_base: g.k_gnd_l * z[0],
         theta_base: g.k_gnd_r * (z[1] - z[0]) * inv_l,
     };
+    let mut du = du;
+    // the robot: its anchor (as y_base) and its own rates, with weights w_ext[9..12]
+    if let Some(r) = chain.robot() {
+        gx_ext[9] = g.k_gnd_l * z[0];
+        if regimes.robot.phase != Phase::Stopped {
+            let s = chain.robot_state(x);
+            let (w_y, w_v, w_w) = (w_ext[9], w_ext[10], w_ext[11]);
+            let f_base = chain.base_reaction(x, loads).0;
+            let f_drive = r.force_in(regimes.robot, &s, f_base, chain.reference().f_hold);
+            // ∂F_drive/∂v_cmd = −∂F_drive/∂v_R = m_R omega_R while linear
+            let gain = match regimes.robot.drive {
+                Drive::Linear => r.m_r * r.omega_r,
+                Drive::High | Drive::Low => 0.0,
+            };
+            // F_base = −k_gnd_l (p_0 − y_R − y_base) enters dv_R as −F_base/m_R
+            let w_f_base = -w_v / r.m_r;
+            g_p[0] += -g.k_gnd_l * w_f_base;
+            gx_ext[9] += g.k_gnd_l * w_f_base;
+            du.y_base += g.k_gnd_l * w_f_base;
+            // F_drive enters dv_R as F/m_R and dW_drive as F v_R
+            let w_f_drive = w_v / r.m_r + w_w * s.v_r;
+            gx_ext[10] = w_y - gain * w_f_drive + w_w * f_drive;
+            gx_ext[12] = gain * w_f_drive;
+        }
+    }
     // the joints' springs: s_i = M_i' alpha_i(dp)/l enters ⟨z, δQ⟩ as −sigma_i(z) s_i, sigma
     // the stencil y_{i+1} − 2 y_i + y_{i−1}: the stencil's transpose of −M_i' sigma_i(z)/l²
     let stops = chain.stops();

@@ -1,13 +1,17 @@
 //! The state vector's layout: where each block of `x` sits for a beam of `N` links.
 //!
-//! `x = [p_0 … p_N, v_0 … v_N, y_m, v_m, E_diss, W_ext, y_H, v_H, F_c_max, theta_max, alpha_max]`
+//! `x = [p_0 … p_N, v_0 … v_N, y_m, v_m, E_diss, W_ext, y_H, v_H, F_c_max, theta_max, alpha_max,
+//!      y_R, v_R, W_drive, v_cmd, c_R, t_R]`
 //! — node heights and velocities (m, m/s; Eq. 6 in node form, see [`super::chain`]), the drop
 //! mass height and velocity (m, m/s, [`super::cable`]), the energy dissipated so far (J) and the
 //! work done on the beam by the inputs so far (J) — quadratures integrated with the motion, so
 //! the energy balance is checked to integration error — the body region's height and velocity
 //! (m, m/s, [`super::contact`]), and the running maxima of the contact force (N), of
 //! `|theta_k|` and of `|alpha_i|` (rad), which have zero derivative and are raised by the
-//! observer [`super::maxima`] after every accepted step.
+//! observer [`super::maxima`] after every accepted step; then the robot at the clamp (issue 18,
+//! [`super::robot`]): its position and velocity (m, m/s), the drive's work so far (J), the
+//! commanded speed (m/s), the time since detection (s, 0 before) and the run's clock `t_R` (s,
+//! the time; it dates the detection). All six stay 0 (`t_R` too) with the robot off.
 
 /// Positions of the blocks of the state vector for `n` links.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -21,9 +25,9 @@ impl Layout {
     pub const fn nodes(&self) -> usize {
         self.n + 1
     }
-    /// Length of the state vector, `2 (N + 1) + 9`.
+    /// Length of the state vector, `2 (N + 1) + 15`.
     pub const fn dim(&self) -> usize {
-        2 * (self.n + 1) + 9
+        2 * (self.n + 1) + 15
     }
     /// Index of the first node velocity `v_0`.
     pub const fn v(&self) -> usize {
@@ -64,5 +68,29 @@ impl Layout {
     /// Index of the running maximum of `|alpha_i|` over the joints (rad).
     pub const fn alpha_max(&self) -> usize {
         self.y_m() + 8
+    }
+    /// Index of the robot's position `y_R` (m, +y; 0 at t = 0), issue 18.
+    pub const fn y_r(&self) -> usize {
+        self.y_m() + 9
+    }
+    /// Index of the robot's velocity `v_R_now` (m/s, +y).
+    pub const fn v_r(&self) -> usize {
+        self.y_m() + 10
+    }
+    /// Index of the drive's work on the robot so far `W_drive` (J).
+    pub const fn w_drive(&self) -> usize {
+        self.y_m() + 11
+    }
+    /// Index of the commanded speed `v_cmd` (m/s).
+    pub const fn v_cmd(&self) -> usize {
+        self.y_m() + 12
+    }
+    /// Index of the time since detection `c_R` (s, 0 until detected).
+    pub const fn c_r(&self) -> usize {
+        self.y_m() + 13
+    }
+    /// Index of the run's clock `t_R` (s; the time when the robot is on, else 0).
+    pub const fn t_r(&self) -> usize {
+        self.y_m() + 14
     }
 }

@@ -9,7 +9,8 @@
 //! - the laws, each with its force, potential, regimes, event indicators and stiffness bound:
 //!   [`joint`] (Eq. 1, and its SIMD kernel), [`stops`] (end stops), [`loads`] (tip loads and
 //!   the clamp's ground springs, Eq. 15), [`cable`] (the impactor, Eq. 14), [`contact`] (the
-//!   body region, ISO/TS 15066 Annex A);
+//!   body region, ISO/TS 15066 Annex A), [`robot`] (the robot at the clamp: drive, detection,
+//!   the stop; issue 18);
 //! - [`layout`] (the state vector), [`mode`] (the discrete mode and switching functions),
 //!   [`energy`] (the energy budget);
 //! - [`chain`]: the assembler — mass matrix, the laws put together into one right-hand side,
@@ -40,6 +41,7 @@ pub mod mode;
 pub mod outputs;
 pub mod params;
 pub mod rhs;
+pub mod robot;
 pub mod simd;
 pub mod stability;
 pub mod statics;

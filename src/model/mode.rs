@@ -7,6 +7,7 @@
 //! ([`super::chain::Chain::guards`]).
 
 use super::cable::CableRegime;
+use super::robot::RobotRegime;
 use super::stops::StopRegime;
 
 /// The regimes of every piecewise law of the model, the discrete mode that event location
@@ -25,6 +26,8 @@ pub struct Regimes {
     pub contact: bool,
     /// Each joint's end stop (empty when no joint has one), joint 1 first.
     pub stops: Vec<StopRegime>,
+    /// The robot's phase and drive clip (issue 18; the default without the robot).
+    pub robot: RobotRegime,
 }
 
 /// A switching function of the model: where the right-hand side has a kink, for an event

@@ -4,6 +4,7 @@
 use super::chain::Chain;
 use super::energy::Energies;
 use super::loads::Loads;
+use super::robot::Phase;
 
 /// Largest link angle `|theta_k|` (rad) up to which the model's small-angle kinematics are
 /// trusted (issue 11). The Fig. 8 error `eps_rel` (Section 3.2) there, measured
@@ -71,6 +72,33 @@ pub struct Outputs {
     pub alpha_max: f64,
     /// Energies (J).
     pub energies: Energies,
+    /// The robot at the clamp (issue 18; zeros and false without it).
+    pub robot: RobotOutputs,
+}
+
+/// The robot's outputs (issue 18): SI units, +y toward the body region.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RobotOutputs {
+    /// Position of the robot `y_R` (m), 0 at t = 0.
+    pub y_r: f64,
+    /// Velocity of the robot `v_R_now` (m/s); 0 while the brakes hold it.
+    pub v_r_now: f64,
+    /// Drive force `F_drive` (N, +y): `F_hold + clip(m_R omega_R (v_cmd − v_R_now), ±F_R_max)`,
+    /// the brakes' hold once stopped.
+    pub f_drive: f64,
+    /// Whether a contact has been detected.
+    pub detected: bool,
+    /// Time of detection (s), 0 until detected.
+    pub t_detect: f64,
+    /// Whether the brakes hold the robot.
+    pub stopped: bool,
+    /// Travel since t = 0, `y_R(t) − y_R(0)` (m).
+    pub d_r: f64,
+    /// The contact force while the brakes hold the robot (N), 0 before: at the end of a long
+    /// enough run, the residual clamping force.
+    pub f_c_end: f64,
+    /// Work done by the drive so far `W_drive` (J).
+    pub w_drive: f64,
 }
 
 impl Outputs {
@@ -104,7 +132,28 @@ impl Outputs {
         chain.derivative(x, loads, &mut dx);
         let cable = chain.cable(x);
         let (f_base, m_base) = chain.base_reaction(x, loads);
+        let robot = match chain.robot() {
+            Some(_) => {
+                let phase = chain.robot_regime(x, loads).phase;
+                let stopped = phase == Phase::Stopped;
+                let detected = phase != Phase::Moving;
+                let c_r = x[lay.c_r()];
+                RobotOutputs {
+                    y_r: x[lay.y_r()],
+                    v_r_now: if stopped { 0.0 } else { x[lay.v_r()] },
+                    f_drive: chain.drive_force(x, loads),
+                    detected,
+                    t_detect: if detected { x[lay.t_r()] - c_r } else { 0.0 },
+                    stopped,
+                    d_r: x[lay.y_r()],
+                    f_c_end: if stopped { chain.contact_force(x) } else { 0.0 },
+                    w_drive: x[lay.w_drive()],
+                }
+            }
+            None => RobotOutputs::default(),
+        };
         Outputs {
+            robot,
             f_base,
             m_base,
             f_c: chain.contact_force(x),

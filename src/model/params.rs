@@ -36,6 +36,19 @@ pub const HAND_K_H: f64 = 75_000.0;
 /// holds a 100 N m joint torque within ≈ 0.036 rad of `alpha_stop`, and soft enough that the
 /// paper's `h_int = 1e-5 s` stays within the RK4 stability limit with a stop on every joint.
 pub const K_STOP_DEFAULT: f64 = 2_800.0;
+/// Default effective robot mass at the clamp `m_R` (kg): ISO/TS 15066's `M/2 + m_L` for an arm
+/// of the 5–10 kg payload class (docs/collision.md gives the source).
+pub const ROBOT_M_R: f64 = 20.0;
+/// Default commanded speed `v_R` (m/s).
+pub const ROBOT_V_R: f64 = 0.25;
+/// Default servo bandwidth `omega_R` (rad/s): a velocity loop of about 16 Hz.
+pub const ROBOT_OMEGA_R: f64 = 100.0;
+/// Default drive force limit at the clamp `F_R_max` (N).
+pub const ROBOT_F_R_MAX: f64 = 500.0;
+/// Default reaction time from detection to the stop's start `t_react` (s).
+pub const ROBOT_T_REACT: f64 = 0.02;
+/// Default deceleration of the controlled stop `a_brake` (m/s²).
+pub const ROBOT_A_BRAKE: f64 = 5.0;
 
 /// Every parameter of the model, SI units; built by [`Params::defaults`], checked by
 /// [`Params::validate`].
@@ -102,6 +115,27 @@ pub struct Params {
     pub alpha_stop: Vec<f64>,
     /// Stiffness of every end stop `k_stop` (N m/rad, ≥ 0).
     pub k_stop: f64,
+    /// Switch on the robot at the clamp (issue 18, [`super::robot`]): the ground springs'
+    /// anchor moves with its position `y_R`.
+    pub robot: bool,
+    /// The robot's effective mass at the clamp `m_R` (kg, > 0; ISO/TS 15066: `M/2 + m_L`).
+    pub m_r: f64,
+    /// Its commanded speed toward the body `v_R` (m/s, ≥ 0, along +y).
+    pub v_r: f64,
+    /// Bandwidth of its velocity servo `omega_R` (rad/s, ≥ 0; 0 = a free mass).
+    pub omega_r: f64,
+    /// The drive's force limit at the clamp `F_R_max` (N, > 0).
+    pub f_r_max: f64,
+    /// Force-detection threshold on `|F_base − F_base(0)|` (N, ≥ 0; 0 = off).
+    pub f_detect: f64,
+    /// Yield-switch threshold on `|alpha_i − alpha_i(0)|` (rad, ≥ 0; 0 = off).
+    pub alpha_detect: f64,
+    /// Reaction time from detection to the stop's start `t_react` (s, ≥ 0).
+    pub t_react: f64,
+    /// Deceleration of the controlled stop `a_brake` (m/s², > 0).
+    pub a_brake: f64,
+    /// The body region backed by a rigid wall (ISO/TS 15066 quasi-static contact): `y_H` fixed.
+    pub clamped: bool,
 }
 
 impl Params {
@@ -156,6 +190,16 @@ impl Params {
             d_h: 0.001,
             alpha_stop: vec![0.0; joints],
             k_stop: K_STOP_DEFAULT,
+            robot: false,
+            m_r: ROBOT_M_R,
+            v_r: ROBOT_V_R,
+            omega_r: ROBOT_OMEGA_R,
+            f_r_max: ROBOT_F_R_MAX,
+            f_detect: 0.0,
+            alpha_detect: 0.0,
+            t_react: ROBOT_T_REACT,
+            a_brake: ROBOT_A_BRAKE,
+            clamped: false,
         }
     }
 
@@ -230,6 +274,10 @@ impl Params {
         for (i, &v) in self.q_start.iter().enumerate() {
             Rule::Finite.check(q_start_name(i), v)?;
         }
+        // without the robot the body region must approach (issue 11); with it, it may be at rest
+        if !self.robot {
+            Rule::Positive.check("v_H".to_string(), self.v_h)?;
+        }
         Ok(())
     }
 }
@@ -255,10 +303,19 @@ pub const RULES: &[(&str, Rule)] = &[
     ("L_d", Rule::NonNegative),
     ("m_H", Rule::Positive),
     ("K_H", Rule::Positive),
-    ("v_H", Rule::Positive),
+    // > 0 unless the robot moves (checked in `validate`): with it the body may be at rest
+    ("v_H", Rule::NonNegative),
     ("d_H", Rule::NonNegative),
     ("alpha_stop", Rule::NonNegative),
     ("k_stop", Rule::NonNegative),
+    ("m_R", Rule::Positive),
+    ("v_R", Rule::NonNegative),
+    ("omega_R", Rule::NonNegative),
+    ("F_R_max", Rule::Positive),
+    ("F_detect", Rule::NonNegative),
+    ("alpha_detect", Rule::NonNegative),
+    ("t_react", Rule::NonNegative),
+    ("a_brake", Rule::Positive),
 ];
 
 /// The rule for the real parameter family `name` (FMU name without index); start coordinates
@@ -300,6 +357,14 @@ impl Params {
             "d_H" => Field::Scalar(self.d_h),
             "alpha_stop" => Field::PerJoint(&self.alpha_stop),
             "k_stop" => Field::Scalar(self.k_stop),
+            "m_R" => Field::Scalar(self.m_r),
+            "v_R" => Field::Scalar(self.v_r),
+            "omega_R" => Field::Scalar(self.omega_r),
+            "F_R_max" => Field::Scalar(self.f_r_max),
+            "F_detect" => Field::Scalar(self.f_detect),
+            "alpha_detect" => Field::Scalar(self.alpha_detect),
+            "t_react" => Field::Scalar(self.t_react),
+            "a_brake" => Field::Scalar(self.a_brake),
             _ => unreachable!("RULES names only fields of Params"),
         }
     }

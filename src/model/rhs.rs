@@ -83,11 +83,11 @@ impl<const N: usize> SwitchedSystem for SizedChain<'_, N> {
         self.chain.guard_count()
     }
     fn mode_at(&self, x: &[f64], mode: &mut Regimes) {
-        self.chain.regimes_at(x, mode)
+        self.chain.regimes_under(x, self.loads, mode)
     }
     #[inline]
     fn guards(&self, x: &[f64], mode: &Regimes, g: &mut [f64]) {
-        self.chain.guards(x, mode, g)
+        self.chain.guards_under(x, self.loads, mode, g)
     }
     #[inline]
     fn derivative_in(&self, x: &[f64], mode: &Regimes, dx: &mut [f64]) {

@@ -48,7 +48,24 @@ impl Params {
 /// largest at `alpha = 0`, the bound holds in every state. Both extremes matter: with the
 /// default preloads the stiff joints' zig-zag mode limits the step; with small preloads the
 /// overdamped joint modes (`lambda ≈ −sigma_max`) do.
+///
+/// With the robot on (issue 18) the limit is also that of the robot alone on the ground spring
+/// under its servo, `m_R ÿ + m_R omega_R ẏ + k_gnd_l y = 0` (`w ≤ 2 k_gnd_l/m_R` as for the
+/// cable, `s = omega_R`); its coupling to node 0 raises that node's mode by the factor
+/// `1 + m_node/m_R`, a few parts in 10⁴ for any arm heavier than a kilogram.
 pub fn rk4_stability_limit(chain: &Chain) -> f64 {
+    let beam = beam_stability_limit(chain);
+    match chain.robot() {
+        Some(r) => {
+            let (k_gnd_l, _) = chain.ground();
+            beam.min(rk4_limit_bounded(2.0 * k_gnd_l / r.m_r, r.rate_bound()))
+        }
+        None => beam,
+    }
+}
+
+/// [`rk4_stability_limit`] of the beam and the bodies on its tip, memoised.
+fn beam_stability_limit(chain: &Chain) -> f64 {
     let input = Input::of(chain);
     // the limit is a function of exactly these numbers: the analysis runs once per beam and
     // process, however many times `Params::defaults` and `Simulation::new` ask for it
