@@ -129,7 +129,11 @@ pub fn serialize<S: MachineState>(s: &Snapshot<S>, guid: &str) -> Result<Vec<u8>
     w.0.extend_from_slice(guid.as_bytes());
     w.f64(inst.time());
     w.u8(s.state.code());
-    w.reals(&inst.simulation().map_or_else(Vec::new, Simulation::saved_state));
+    w.reals(
+        &inst
+            .simulation()
+            .map_or_else(Vec::new, Simulation::saved_state),
+    );
     w.reals(&params);
     w.reals(&inputs);
     w.f64(inst.t_start());

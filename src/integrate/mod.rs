@@ -224,13 +224,17 @@ impl Simulation {
         if params.robot {
             // the robot and the link move together at v_R (issue 18), the joints at their
             // equilibrium; the sensors' reference is this state
-            x[lay.v()..lay.v() + n + 1].iter_mut().for_each(|v| *v = params.v_r);
+            x[lay.v()..lay.v() + n + 1]
+                .iter_mut()
+                .for_each(|v| *v = params.v_r);
             x[lay.v_r()] = params.v_r;
             x[lay.v_cmd()] = params.v_r;
             x[lay.t_r()] = t_start;
             chain.set_reference(crate::model::robot::Reference {
                 f_hold: chain.base_reaction(&x, loads).0,
-                alpha0: (1..n).map(|i| (p[i + 1] - 2.0 * p[i] + p[i - 1]) / params.l).collect(),
+                alpha0: (1..n)
+                    .map(|i| (p[i + 1] - 2.0 * p[i] + p[i - 1]) / params.l)
+                    .collect(),
             });
         }
         maxima::update(&chain, &mut x);

@@ -636,14 +636,18 @@ impl Chain {
         }
         // the robot: its phase guard and its clip's, each a switching value, taken forward by
         // dt along the motion (a first-order step of the state is enough to pick the side)
-        if self.robot.is_some() {
+        if let Some(r) = &self.robot {
             let ahead: Vec<f64> = x.iter().zip(dx).map(|(&xi, &di)| xi + di * dt).collect();
-            let r = self.robot.as_ref().expect("robot on");
             let now = regimes.robot;
-            let guards_at = |y: &[f64]| r.guards(now, &self.robot_state(y), self.detection_margin(y, loads));
+            let guards_at =
+                |y: &[f64]| r.guards(now, &self.robot_state(y), self.detection_margin(y, loads));
             let (g_now, g_ahead) = (guards_at(x), guards_at(&ahead));
             // within dt of a switch whose guard falls: the regime a dt later
-            if g_now.iter().zip(&g_ahead).any(|(&a, &b)| a >= 0.0 && b < 0.0) {
+            if g_now
+                .iter()
+                .zip(&g_ahead)
+                .any(|(&a, &b)| a >= 0.0 && b < 0.0)
+            {
                 regimes.robot = self.robot_regime(&ahead, loads);
             }
         }
@@ -714,7 +718,13 @@ impl Chain {
 
     /// [`Chain::event_indicators`] under the inputs `loads` (see [`Chain::regimes_under`]):
     /// `z[N + 2..N + 4]` the robot's phase and clip guards.
-    pub fn event_indicators_under(&self, x: &[f64], loads: Loads, regimes: &Regimes, z: &mut [f64]) {
+    pub fn event_indicators_under(
+        &self,
+        x: &[f64],
+        loads: Loads,
+        regimes: &Regimes,
+        z: &mut [f64],
+    ) {
         let (n, lay) = (self.n, self.layout());
         z[..n + 4].iter_mut().for_each(|v| *v = 1.0);
         if let Some(r) = &self.robot {
@@ -878,7 +888,9 @@ impl Chain {
             })
             .sum();
         let theta_1 = (p[1] - p[0]) * self.inv_l;
-        let ground = self.ground.potential(p[0], theta_1, self.anchored(x, loads));
+        let ground = self
+            .ground
+            .potential(p[0], theta_1, self.anchored(x, loads));
         let impactor = match &self.impactor {
             Some(imp) => {
                 let (y_m, v_m) = (x[lay.y_m()], x[lay.v_m()]);
@@ -891,7 +903,8 @@ impl Chain {
         // stopped, the drive's work
         let (mut brake, mut drive_work) = (0.0, 0.0);
         if let Some(r) = &self.robot {
-            let (ke, absorbed) = r.energies(self.robot_regime(x, loads).phase, &self.robot_state(x));
+            let (ke, absorbed) =
+                r.energies(self.robot_regime(x, loads).phase, &self.robot_state(x));
             kinetic += ke;
             brake = absorbed;
             drive_work = x[lay.w_drive()];

@@ -288,11 +288,49 @@ mod tests {
             alpha0: vec![],
         };
         let states = [
-            (RobotState { v_r: 0.5, v_cmd: 0.5, ..Default::default() }, 5.0),
-            (RobotState { v_r: 0.5, v_cmd: 0.5, ..Default::default() }, 12.0),
-            (RobotState { v_r: 0.5, v_cmd: 0.5, c_r: 0.01, ..Default::default() }, 0.0),
-            (RobotState { v_r: 0.4, v_cmd: 0.3, c_r: 0.03, ..Default::default() }, 0.0),
-            (RobotState { v_r: 0.1, v_cmd: -1e-9, c_r: 0.2, ..Default::default() }, 0.0),
+            (
+                RobotState {
+                    v_r: 0.5,
+                    v_cmd: 0.5,
+                    ..Default::default()
+                },
+                5.0,
+            ),
+            (
+                RobotState {
+                    v_r: 0.5,
+                    v_cmd: 0.5,
+                    ..Default::default()
+                },
+                12.0,
+            ),
+            (
+                RobotState {
+                    v_r: 0.5,
+                    v_cmd: 0.5,
+                    c_r: 0.01,
+                    ..Default::default()
+                },
+                0.0,
+            ),
+            (
+                RobotState {
+                    v_r: 0.4,
+                    v_cmd: 0.3,
+                    c_r: 0.03,
+                    ..Default::default()
+                },
+                0.0,
+            ),
+            (
+                RobotState {
+                    v_r: 0.1,
+                    v_cmd: -1e-9,
+                    c_r: 0.2,
+                    ..Default::default()
+                },
+                0.0,
+            ),
         ];
         let expected = [
             Phase::Moving,
