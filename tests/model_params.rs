@@ -35,6 +35,14 @@ fn set(p: &mut Params, name: &str, joint: usize, v: f64) {
         "d_H" => p.d_h = v,
         "alpha_stop" => p.alpha_stop[joint] = v,
         "k_stop" => p.k_stop = v,
+        "m_R" => p.m_r = v,
+        "v_R" => p.v_r = v,
+        "omega_R" => p.omega_r = v,
+        "F_R_max" => p.f_r_max = v,
+        "F_detect" => p.f_detect = v,
+        "alpha_detect" => p.alpha_detect = v,
+        "t_react" => p.t_react = v,
+        "a_brake" => p.a_brake = v,
         other => panic!("test does not know parameter {other}"),
     }
 }
