@@ -261,3 +261,85 @@ fn the_adjoint_is_the_transpose_of_the_directional_derivative() {
         }
     }
 }
+
+/// The robot's terms (issue 18): its anchor on the ground springs, its servo linear and clipped
+/// either way, its drive's work, in every phase of the stop (the clocks and the ramp have
+/// constant rates; everything is frozen once stopped), against finite differences and as the
+/// adjoint's transpose, as above.
+#[test]
+fn the_robots_terms_match_finite_differences_and_the_adjoint_in_every_phase_and_clip() {
+    use sstruct::model::jacobian::adjoint_derivative;
+    use sstruct::model::robot::{Drive, Phase, Reference};
+    let mut rng = Rng(0x0b07);
+    for n in [2, 6] {
+        let mut p = beam(n, false, true, true);
+        p.robot = true;
+        p.t_react = 0.02;
+        let mut chain = Chain::new(&p).unwrap();
+        chain.set_reference(Reference {
+            f_hold: 0.3,
+            alpha0: (1..n).map(|_| 1e-3 * rng.next()).collect(),
+        });
+        let lay = chain.layout();
+        // (c_R, v_cmd − v_R, v_cmd): moving, reacting, braking (linear, clipped high and low),
+        // stopped; the servo's gain m_R omega_R = 2000 N s/m clips at 500 N beyond 0.25 m/s
+        for (c_r, slip, v_cmd, phase, drive) in [
+            (0.0, 0.01, 0.3, Phase::Moving, Drive::Linear),
+            (0.01, -0.05, 0.3, Phase::Reacting, Drive::Linear),
+            (0.03, 0.1, 0.2, Phase::Braking, Drive::Linear),
+            (0.03, 0.4, 0.2, Phase::Braking, Drive::High),
+            (0.03, -0.4, 0.2, Phase::Braking, Drive::Low),
+            (0.05, 0.0, -1e-3, Phase::Stopped, Drive::Linear),
+        ] {
+            let mut x = random_state(&chain, &mut rng, 0.0, 1e-4);
+            x[lay.y_r()] = 1e-6 * rng.next();
+            x[lay.v_cmd()] = v_cmd;
+            x[lay.v_r()] = v_cmd - slip;
+            x[lay.w_drive()] = rng.next();
+            x[lay.c_r()] = c_r;
+            x[lay.t_r()] = 0.1;
+            let mut regimes = Regimes::default();
+            chain.regimes_at(&x, &mut regimes);
+            assert_eq!((regimes.robot.phase, regimes.robot.drive), (phase, drive));
+            let dim = x.len();
+            let dx: Vec<f64> = (0..dim)
+                .map(|i| {
+                    if i <= n {
+                        3e-4 * rng.next()
+                    } else {
+                        rng.next()
+                    }
+                })
+                .collect();
+            let du = Loads {
+                t_r: rng.next(),
+                m_r: 0.1 * rng.next(),
+                y_base: 1e-6 * rng.next(),
+                theta_base: 1e-5 * rng.next(),
+            };
+            let what = format!("N = {n}, robot {phase:?} {drive:?}");
+            check(&chain, &x, LOADS, &dx, du, &what);
+            // the robot's block alone, against the same finite differences: checked by
+            // `check` within its last block; here that it is not trivially zero
+            let mut jd = vec![0.0; dim];
+            directional_derivative(&chain, &x, LOADS, &regimes, &dx, du, &mut jd);
+            if phase != Phase::Stopped {
+                assert!(jd[lay.v_r()] != 0.0 && jd[lay.w_drive()] != 0.0, "{what}");
+            }
+            let w: Vec<f64> = (0..dim).map(|_| rng.next()).collect();
+            let mut jtw = vec![0.0; dim];
+            let dut = adjoint_derivative(&chain, &x, LOADS, &regimes, &w, &mut jtw);
+            let left: Vec<f64> = w.iter().zip(&jd).map(|(a, b)| a * b).collect();
+            let mut right: Vec<f64> = jtw.iter().zip(&dx).map(|(a, b)| a * b).collect();
+            right.extend([
+                dut.t_r * du.t_r,
+                dut.m_r * du.m_r,
+                dut.y_base * du.y_base,
+                dut.theta_base * du.theta_base,
+            ]);
+            let (l, r): (f64, f64) = (left.iter().sum(), right.iter().sum());
+            let mag: f64 = left.iter().chain(&right).map(|t| t.abs()).sum();
+            assert!((l - r).abs() <= 1e-12 * mag, "{what}: {l:e} vs {r:e}");
+        }
+    }
+}
