@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="sstruct" guid="{5f03944d-abb6-f84e-fcaf-b2df742da748}" description="Preloaded 6-link compliant S-structure for cobots (paper Section 3.1, Eq. 1-15): 6 rigid links in series, 5 preloaded joints (joint 1 at the grounded left end), small-angle planar bending dynamics integrated with fixed-step RK4. Inputs: tip force T_r (positive pushes the tip down) and tip torque M_r (positive turns the last link clockwise); the robot&apos;s motion y_base, theta_base moving the clamp. Optional: a human body region hitting the tip (ISO/TS 15066 Annex A, parameter contact), joint end stops (alpha_stop). y up, angles counter-clockwise positive, SI units." author="sstruct developers" version="0.1.0" copyright="Copyright (c) the sstruct developers" license="MIT" generationTool="sstruct-fmu 0.1.0 (quick-xml)" variableNamingConvention="structured" numberOfEventIndicators="8">
+<fmiModelDescription fmiVersion="2.0" modelName="sstruct" guid="{14c63d2e-feee-2d74-8d10-5727b41b5ff0}" description="Preloaded 6-link compliant S-structure for cobots (paper Section 3.1, Eq. 1-15): 6 rigid links in series, 5 preloaded joints (joint 1 at the grounded left end), small-angle planar bending dynamics integrated with fixed-step RK4. Inputs: tip force T_r (positive pushes the tip down) and tip torque M_r (positive turns the last link clockwise); the robot&apos;s motion y_base, theta_base moving the clamp. Optional: a human body region hitting the tip (ISO/TS 15066 Annex A, parameter contact), joint end stops (alpha_stop). y up, angles counter-clockwise positive, SI units." author="sstruct developers" version="0.1.0" copyright="Copyright (c) the sstruct developers" license="MIT" generationTool="sstruct-fmu 0.1.0 (quick-xml)" variableNamingConvention="structured" numberOfEventIndicators="10">
   <ModelExchange modelIdentifier="sstruct" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="sstruct" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -425,7 +425,7 @@
     <ScalarVariable name="E_imp" valueReference="99" description="Impactor energy: cable elastic energy plus the drop mass&apos;s gravitational energy" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Energy" unit="J"/>
     </ScalarVariable>
-    <ScalarVariable name="E_balance" valueReference="100" description="Energy balance E_kin + E_pot + E_diss - W_ext: constant in time up to integration error while the inputs are held; a jump of y_base or theta_base changes it by the work the robot does moving the anchor" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="E_balance" valueReference="100" description="Energy balance E_kin + E_pot + E_diss - W_ext (with the robot also + the energy its brakes took - W_drive): constant in time up to integration error while the inputs are held; a jump of y_base or theta_base changes it by the work the robot does moving the anchor" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Energy" unit="J"/>
     </ScalarVariable>
     <ScalarVariable name="y_base" valueReference="101" description="Height of the robot carrying the clamp, +y up: the ground spring k_gnd_l acts on y_l - y_base; held over each step" causality="input" variability="continuous">
@@ -602,6 +602,90 @@
     <ScalarVariable name="der(v_H_now)" valueReference="158" description="Acceleration of the body region, -F_c/m_H (0 without contact)" causality="local" variability="continuous" initial="calculated">
       <Real declaredType="Acceleration" unit="m/s2" derivative="119"/>
     </ScalarVariable>
+    <ScalarVariable name="robot" valueReference="159" description="Switch on the robot at the clamp: a mass m_R moving along y that carries the ground springs&apos; anchor (y_R + y_base), driven toward the body at v_R by a velocity servo, with collision detection (F_detect, alpha_detect), a reaction time t_react and a controlled stop at a_brake, after which its brakes hold it" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="m_R" valueReference="160" description="Effective mass m_R &gt; 0 of the robot at the clamp, moving along y (ISO/TS 15066: M/2 + m_L, half the moving arm&apos;s mass plus the payload)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Mass" unit="kg" start="20.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_R" valueReference="161" description="Commanded speed v_R &gt;= 0 of the robot toward the body region (+y); at t = 0 the robot and the link move together at v_R" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Velocity" unit="m/s" start="0.25"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_R" valueReference="162" description="Bandwidth omega_R &gt;= 0 of the robot&apos;s velocity servo: F_drive = F_hold + clip(m_R omega_R (v_cmd - v_R_now), +-F_R_max); 0 = a free mass (no stop possible)" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="AngularVelocity" unit="rad/s" start="100.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_R_max" valueReference="163" description="Force limit F_R_max &gt; 0 of the robot&apos;s drive at the clamp" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Force" unit="N" start="500.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_detect" valueReference="164" description="Force detection: a contact is detected when |F_base - F_base(0)| exceeds F_detect (the robot&apos;s joint-torque observer); 0 = off" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Force" unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="alpha_detect" valueReference="165" description="Yield detection: a contact is detected when any joint turns more than alpha_detect from its angle at t = 0 (a yield switch); 0 = off" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Angle" unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_react" valueReference="166" description="Reaction time t_react &gt;= 0 from detection to the start of the stop" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Time" unit="s" start="0.02"/>
+    </ScalarVariable>
+    <ScalarVariable name="a_brake" valueReference="167" description="Deceleration a_brake &gt; 0 of the controlled stop (IEC 60204-1 category 1/2): v_cmd ramps from v_R to 0, then the brakes hold the robot" causality="parameter" variability="fixed" initial="exact">
+      <Real declaredType="Acceleration" unit="m/s2" start="5.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="clamped" valueReference="168" description="The body region backed by a rigid wall (ISO/TS 15066 quasi-static contact): y_H does not move, m_H and v_H do not act" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_R" valueReference="169" description="Position of the robot along y (0 at t = 0); the ground springs&apos; anchor is y_R + y_base; a continuous state" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_R_now" valueReference="170" description="Velocity of the robot along y; a continuous state (frozen at its value at the stop while the brakes hold the robot, whose velocity is then 0)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="W_drive" valueReference="171" description="Work done by the robot&apos;s drive so far (in W_ext&apos;s share of the energy balance); a continuous state" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Energy" unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_cmd" valueReference="172" description="The robot&apos;s commanded speed: v_R, ramping down at a_brake from the stop&apos;s start (and on below 0, unused, once stopped); a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_since_detect" valueReference="173" description="Time since the contact was detected (0 before); a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Time" unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="t_clock" valueReference="174" description="The robot&apos;s clock (the time, with the robot on; 0 without it); a continuous state" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Time" unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_drive" valueReference="175" description="Drive force of the robot along +y: F_hold + clip(m_R omega_R (v_cmd - v_R_now), +-F_R_max), F_hold = F_base(0); 0 once stopped (the brakes hold the robot)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="detected" valueReference="176" description="Whether the robot has detected the contact" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="t_detect" valueReference="177" description="Time at which the contact was detected (0 until detected)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Time" unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="stopped" valueReference="178" description="Whether the robot has stopped and its brakes hold it" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="d_R" valueReference="179" description="Travel of the robot since t = 0, y_R(t) - y_R(0)" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_c_end" valueReference="180" description="Contact force F_c while the brakes hold the robot (0 before): at the end of a run long enough for the link to settle, the residual clamping force" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Force" unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y_R)" valueReference="181" description="Derivative of the robot&apos;s position, v_R_now (0 once stopped)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Velocity" unit="m/s" derivative="170"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(v_R_now)" valueReference="182" description="Acceleration of the robot, (F_drive - F_base)/m_R (0 once stopped)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="m/s2" derivative="171"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(W_drive)" valueReference="183" description="Power of the robot&apos;s drive, F_drive v_R_now (0 once stopped)" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Power" unit="W" derivative="172"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(v_cmd)" valueReference="184" description="Rate of the commanded speed: -a_brake from the stop&apos;s start, else 0" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Acceleration" unit="m/s2" derivative="173"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(t_since_detect)" valueReference="185" description="Rate of the time since detection: 1 once detected, else 0" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Ratio" unit="1" derivative="174"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(t_clock)" valueReference="186" description="Rate of the robot&apos;s clock: 1 with the robot on, else 0" causality="local" variability="continuous" initial="calculated">
+      <Real declaredType="Ratio" unit="1" derivative="175"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -637,7 +721,7 @@
       <Unknown index="81" dependencies="130 131 132"/>
       <Unknown index="82" dependencies="132"/>
       <Unknown index="83" dependencies="139"/>
-      <Unknown index="84" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="84" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139 170"/>
       <Unknown index="85" dependencies="131 132"/>
       <Unknown index="86" dependencies="138 139"/>
       <Unknown index="87" dependencies="89 90 132 139"/>
@@ -646,16 +730,16 @@
       <Unknown index="90" dependencies="90"/>
       <Unknown index="91" dependencies="126 127 128 129 130 131 132"/>
       <Unknown index="92" dependencies="126 127 128 129 130 131 132"/>
-      <Unknown index="93" dependencies="90 119 133 134 135 136 137 138 139"/>
-      <Unknown index="94" dependencies="89 102 103 118 126 127 128 129 130 131 132"/>
+      <Unknown index="93" dependencies="90 119 133 134 135 136 137 138 139 171"/>
+      <Unknown index="94" dependencies="89 102 103 118 126 127 128 129 130 131 132 170"/>
       <Unknown index="95" dependencies="95"/>
       <Unknown index="96" dependencies="96"/>
       <Unknown index="97" dependencies="126 127 128 129 130 131 132"/>
-      <Unknown index="98" dependencies="102 103 126 127"/>
+      <Unknown index="98" dependencies="102 103 126 127 170"/>
       <Unknown index="99" dependencies="126 127 128 129 130 131 132"/>
       <Unknown index="100" dependencies="89 132"/>
-      <Unknown index="101" dependencies="89 90 95 96 102 103 118 119 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
-      <Unknown index="115" dependencies="102 126"/>
+      <Unknown index="101" dependencies="89 90 95 96 102 103 118 119 126 127 128 129 130 131 132 133 134 135 136 137 138 139 170 171 172"/>
+      <Unknown index="115" dependencies="102 126 170"/>
       <Unknown index="116" dependencies="103 126 127"/>
       <Unknown index="117" dependencies="118 132"/>
       <Unknown index="118" dependencies="118"/>
@@ -665,6 +749,15 @@
       <Unknown index="122" dependencies=""/>
       <Unknown index="123" dependencies=""/>
       <Unknown index="124" dependencies=""/>
+      <Unknown index="170" dependencies="170"/>
+      <Unknown index="171" dependencies="171"/>
+      <Unknown index="172" dependencies="172"/>
+      <Unknown index="176" dependencies="171 173"/>
+      <Unknown index="177" dependencies=""/>
+      <Unknown index="178" dependencies="174 175"/>
+      <Unknown index="179" dependencies=""/>
+      <Unknown index="180" dependencies="170"/>
+      <Unknown index="181" dependencies="118 132"/>
     </Outputs>
     <Derivatives>
       <Unknown index="140" dependencies="133"/>
@@ -674,19 +767,25 @@
       <Unknown index="144" dependencies="137"/>
       <Unknown index="145" dependencies="138"/>
       <Unknown index="146" dependencies="139"/>
-      <Unknown index="147" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
-      <Unknown index="148" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
-      <Unknown index="149" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
-      <Unknown index="150" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
-      <Unknown index="151" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
-      <Unknown index="152" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
-      <Unknown index="153" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="147" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139 170"/>
+      <Unknown index="148" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139 170"/>
+      <Unknown index="149" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139 170"/>
+      <Unknown index="150" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139 170"/>
+      <Unknown index="151" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139 170"/>
+      <Unknown index="152" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139 170"/>
+      <Unknown index="153" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139 170"/>
       <Unknown index="154" dependencies="90"/>
       <Unknown index="155" dependencies="89 90 132 139"/>
       <Unknown index="156" dependencies="89 90 132 133 134 135 136 137 138 139"/>
       <Unknown index="157" dependencies="51 52 138 139"/>
       <Unknown index="158" dependencies="119"/>
       <Unknown index="159" dependencies="118 132"/>
+      <Unknown index="182" dependencies="171"/>
+      <Unknown index="183" dependencies="102 126 170 171 173"/>
+      <Unknown index="184" dependencies="171 173"/>
+      <Unknown index="185" dependencies=""/>
+      <Unknown index="186" dependencies=""/>
+      <Unknown index="187" dependencies=""/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="40"/>
@@ -792,6 +891,24 @@
       <Unknown index="157"/>
       <Unknown index="158"/>
       <Unknown index="159"/>
+      <Unknown index="170"/>
+      <Unknown index="171"/>
+      <Unknown index="172"/>
+      <Unknown index="173"/>
+      <Unknown index="174"/>
+      <Unknown index="175"/>
+      <Unknown index="176"/>
+      <Unknown index="177"/>
+      <Unknown index="178"/>
+      <Unknown index="179"/>
+      <Unknown index="180"/>
+      <Unknown index="181"/>
+      <Unknown index="182"/>
+      <Unknown index="183"/>
+      <Unknown index="184"/>
+      <Unknown index="185"/>
+      <Unknown index="186"/>
+      <Unknown index="187"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

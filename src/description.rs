@@ -255,6 +255,16 @@ pub fn variability_name(v: Variability) -> &'static str {
     }
 }
 
+/// FMI 2.0 spelling of a family's variability: as [`variability_name`], except that a
+/// non-Real `continuous` family (a Boolean output) is `discrete`, as the standard demands.
+pub fn family_variability_name(f: &crate::variables::Family) -> &'static str {
+    match (f.variability, f.ty) {
+        (Variability::Continuous, VarType::Real)
+        | (Variability::Constant | Variability::Fixed, _) => variability_name(f.variability),
+        (Variability::Continuous, _) => "discrete",
+    }
+}
+
 /// FMI spelling of an `initial` attribute.
 pub fn initial_name(i: Initial) -> &'static str {
     match i {
@@ -519,7 +529,7 @@ fn write_variables<W: Write>(
                     .with_attribute(("valueReference", vr.as_str()))
                     .with_attribute(("description", description.as_str()))
                     .with_attribute(("causality", causality_name(f.causality)))
-                    .with_attribute(("variability", variability_name(f.variability)));
+                    .with_attribute(("variability", family_variability_name(f)));
                 if let Some(initial) = f.initial {
                     sv = sv.with_attribute(("initial", initial_name(initial)));
                 }

@@ -52,7 +52,7 @@ pub fn model_summary() -> String {
         "Preloaded N-link compliant S-structure for cobots (paper Section 3.1, Eq. 1-15): N rigid \
          links in series, N - 1 preloaded joints (joint 1 at the grounded left end), small-angle \
          planar bending dynamics integrated with fixed-step RK4 (Co-Simulation) or by the \
-         importer (Model Exchange: 2 (N + 1) + 6 continuous states, N + 2 event indicators). N is a structural parameter \
+         importer (Model Exchange: 2 (N + 1) + 12 continuous states, N + 4 event indicators). N is a structural parameter \
          (2 <= N <= {MAX_FMI3_LINKS}, default {DEFAULT_LINKS}) set in Configuration Mode; per-link \
          and per-joint quantities are arrays of N and N - 1 elements. Inputs: tip force T_r \
          (positive pushes the tip down) and tip torque M_r (positive turns the last link \

@@ -293,6 +293,16 @@ impl Instance {
                 let s = state_index(v, self.table.links()).expect("p and v are states");
                 self.with_simulation(|sim| sim.state()[s])?
             }
+            // the robot's states that are no outputs (issue 18)
+            Var::VCmd | Var::TSinceDetect | Var::TClock => self.with_simulation(|sim| {
+                let lay = sim.chain().layout();
+                let at = match v.family.var {
+                    Var::VCmd => lay.v_cmd(),
+                    Var::TSinceDetect => lay.c_r(),
+                    _ => lay.t_r(),
+                };
+                sim.state()[at]
+            })?,
             var if crate::variables::derivative_of(var).is_some() => {
                 self.derivative(v, self.loads)?
             }
@@ -559,6 +569,15 @@ fn output(o: &Outputs, var: Var, i: usize) -> f64 {
         Var::FCMax => o.f_c_max,
         Var::ThetaMax => o.theta_max,
         Var::AlphaMax => o.alpha_max,
+        Var::YR => o.robot.y_r,
+        Var::VRNow => o.robot.v_r_now,
+        Var::WDrive => o.robot.w_drive,
+        Var::FDrive => o.robot.f_drive,
+        Var::Detected => f64::from(u8::from(o.robot.detected)),
+        Var::TDetect => o.robot.t_detect,
+        Var::Stopped => f64::from(u8::from(o.robot.stopped)),
+        Var::DR => o.robot.d_r,
+        Var::FCEnd => o.robot.f_c_end,
         // every non-output Var is handled by `Instance::get_var` before it reaches here
         _ => f64::NAN,
     }

@@ -329,6 +329,34 @@ pub enum Var {
     DerWExt,
     DerYH,
     DerVHNow,
+    Robot,
+    MRobot,
+    VR,
+    OmegaR,
+    FRMax,
+    FDetect,
+    AlphaDetect,
+    TReact,
+    ABrake,
+    Clamped,
+    YR,
+    VRNow,
+    WDrive,
+    VCmd,
+    TSinceDetect,
+    TClock,
+    FDrive,
+    Detected,
+    TDetect,
+    Stopped,
+    DR,
+    FCEnd,
+    DerYR,
+    DerVRNow,
+    DerWDrive,
+    DerVCmd,
+    DerTSinceDetect,
+    DerTClock,
 }
 
 /// One family of variables: everything the model description says about them.
@@ -511,7 +539,7 @@ pub static FAMILIES: &[Family] = &[
     family!(EImpactor, "E_imp", Scalar, Real, Output, Continuous, CALC, Some(Unit::Joule),
         "Impactor energy: cable elastic energy plus the drop mass's gravitational energy"),
     family!(EBalance, "E_balance", Scalar, Real, Output, Continuous, CALC, Some(Unit::Joule),
-        "Energy balance E_kin + E_pot + E_diss - W_ext: constant in time up to integration error while the inputs are held; a jump of y_base or theta_base changes it by the work the robot does moving the anchor", feedthrough(YBase, ThetaBase)),
+        "Energy balance E_kin + E_pot + E_diss - W_ext (with the robot also + the energy its brakes took - W_drive): constant in time up to integration error while the inputs are held; a jump of y_base or theta_base changes it by the work the robot does moving the anchor", feedthrough(YBase, ThetaBase)),
 
     // ---- issue 11 (appended, so every earlier value reference stays as it was): the moving
     // base, the human body region at the tip, the joint end stops ----
@@ -579,6 +607,65 @@ pub static FAMILIES: &[Family] = &[
         "Derivative of the body region's height, v_H_now"),
     family!(DerVHNow, "der(v_H_now)", Scalar, Real, Local, Continuous, CALC, Some(Unit::MetrePerSecond2),
         "Acceleration of the body region, -F_c/m_H (0 without contact)"),
+    // ---- issue 18: the robot at the clamp and the clamped body region (appended, so every
+    // earlier value reference stays as it was). The robot's six continuous states follow
+    // v_H_now in the order of fmi2GetContinuousStates ----
+    family!(Robot, "robot", Scalar, Boolean, Parameter, Fixed, EX, None,
+        "Switch on the robot at the clamp: a mass m_R moving along y that carries the ground springs' anchor (y_R + y_base), driven toward the body at v_R by a velocity servo, with collision detection (F_detect, alpha_detect), a reaction time t_react and a controlled stop at a_brake, after which its brakes hold it"),
+    family!(MRobot, "m_R", Scalar, Real, Parameter, Fixed, EX, Some(Unit::Kilogram),
+        "Effective mass m_R > 0 of the robot at the clamp, moving along y (ISO/TS 15066: M/2 + m_L, half the moving arm's mass plus the payload)"),
+    family!(VR, "v_R", Scalar, Real, Parameter, Fixed, EX, Some(Unit::MetrePerSecond),
+        "Commanded speed v_R >= 0 of the robot toward the body region (+y); at t = 0 the robot and the link move together at v_R"),
+    family!(OmegaR, "omega_R", Scalar, Real, Parameter, Fixed, EX, Some(Unit::RadianPerSecond),
+        "Bandwidth omega_R >= 0 of the robot's velocity servo: F_drive = F_hold + clip(m_R omega_R (v_cmd - v_R_now), +-F_R_max); 0 = a free mass (no stop possible)"),
+    family!(FRMax, "F_R_max", Scalar, Real, Parameter, Fixed, EX, Some(Unit::Newton),
+        "Force limit F_R_max > 0 of the robot's drive at the clamp"),
+    family!(FDetect, "F_detect", Scalar, Real, Parameter, Fixed, EX, Some(Unit::Newton),
+        "Force detection: a contact is detected when |F_base - F_base(0)| exceeds F_detect (the robot's joint-torque observer); 0 = off"),
+    family!(AlphaDetect, "alpha_detect", Scalar, Real, Parameter, Fixed, EX, Some(Unit::Radian),
+        "Yield detection: a contact is detected when any joint turns more than alpha_detect from its angle at t = 0 (a yield switch); 0 = off"),
+    family!(TReact, "t_react", Scalar, Real, Parameter, Fixed, EX, Some(Unit::Second),
+        "Reaction time t_react >= 0 from detection to the start of the stop"),
+    family!(ABrake, "a_brake", Scalar, Real, Parameter, Fixed, EX, Some(Unit::MetrePerSecond2),
+        "Deceleration a_brake > 0 of the controlled stop (IEC 60204-1 category 1/2): v_cmd ramps from v_R to 0, then the brakes hold the robot"),
+    family!(Clamped, "clamped", Scalar, Boolean, Parameter, Fixed, EX, None,
+        "The body region backed by a rigid wall (ISO/TS 15066 quasi-static contact): y_H does not move, m_H and v_H do not act"),
+    family!(YR, "y_R", Scalar, Real, Output, Continuous, CALC, Some(Unit::Metre),
+        "Position of the robot along y (0 at t = 0); the ground springs' anchor is y_R + y_base; a continuous state"),
+    family!(VRNow, "v_R_now", Scalar, Real, Output, Continuous, CALC, Some(Unit::MetrePerSecond),
+        "Velocity of the robot along y; a continuous state (frozen at its value at the stop while the brakes hold the robot, whose velocity is then 0)"),
+    family!(WDrive, "W_drive", Scalar, Real, Output, Continuous, CALC, Some(Unit::Joule),
+        "Work done by the robot's drive so far (in W_ext's share of the energy balance); a continuous state"),
+    family!(VCmd, "v_cmd", Scalar, Real, Local, Continuous, CALC, Some(Unit::MetrePerSecond),
+        "The robot's commanded speed: v_R, ramping down at a_brake from the stop's start (and on below 0, unused, once stopped); a continuous state"),
+    family!(TSinceDetect, "t_since_detect", Scalar, Real, Local, Continuous, CALC, Some(Unit::Second),
+        "Time since the contact was detected (0 before); a continuous state"),
+    family!(TClock, "t_clock", Scalar, Real, Local, Continuous, CALC, Some(Unit::Second),
+        "The robot's clock (the time, with the robot on; 0 without it); a continuous state"),
+    family!(FDrive, "F_drive", Scalar, Real, Output, Continuous, CALC, Some(Unit::Newton),
+        "Drive force of the robot along +y: F_hold + clip(m_R omega_R (v_cmd - v_R_now), +-F_R_max), F_hold = F_base(0); 0 once stopped (the brakes hold the robot)"),
+    family!(Detected, "detected", Scalar, Boolean, Output, Continuous, CALC, None,
+        "Whether the robot has detected the contact"),
+    family!(TDetect, "t_detect", Scalar, Real, Output, Continuous, CALC, Some(Unit::Second),
+        "Time at which the contact was detected (0 until detected)"),
+    family!(Stopped, "stopped", Scalar, Boolean, Output, Continuous, CALC, None,
+        "Whether the robot has stopped and its brakes hold it"),
+    family!(DR, "d_R", Scalar, Real, Output, Continuous, CALC, Some(Unit::Metre),
+        "Travel of the robot since t = 0, y_R(t) - y_R(0)"),
+    family!(FCEnd, "F_c_end", Scalar, Real, Output, Continuous, CALC, Some(Unit::Newton),
+        "Contact force F_c while the brakes hold the robot (0 before): at the end of a run long enough for the link to settle, the residual clamping force"),
+    family!(DerYR, "der(y_R)", Scalar, Real, Local, Continuous, CALC, Some(Unit::MetrePerSecond),
+        "Derivative of the robot's position, v_R_now (0 once stopped)"),
+    family!(DerVRNow, "der(v_R_now)", Scalar, Real, Local, Continuous, CALC, Some(Unit::MetrePerSecond2),
+        "Acceleration of the robot, (F_drive - F_base)/m_R (0 once stopped)", feedthrough(YBase)),
+    family!(DerWDrive, "der(W_drive)", Scalar, Real, Local, Continuous, CALC, Some(Unit::Watt),
+        "Power of the robot's drive, F_drive v_R_now (0 once stopped)"),
+    family!(DerVCmd, "der(v_cmd)", Scalar, Real, Local, Continuous, CALC, Some(Unit::MetrePerSecond2),
+        "Rate of the commanded speed: -a_brake from the stop's start, else 0"),
+    family!(DerTSinceDetect, "der(t_since_detect)", Scalar, Real, Local, Continuous, CALC, Some(Unit::One),
+        "Rate of the time since detection: 1 once detected, else 0"),
+    family!(DerTClock, "der(t_clock)", Scalar, Real, Local, Continuous, CALC, Some(Unit::One),
+        "Rate of the robot's clock: 1 with the robot on, else 0"),
     // ---- calculated parameters ----
 ];
 
@@ -773,7 +860,20 @@ impl Table {
 }
 
 /// The state families after the node heights and velocities, in the state order.
-const SCALAR_STATES: [Var; 6] = [Var::YM, Var::VM, Var::EDiss, Var::WExt, Var::YH, Var::VHNow];
+const SCALAR_STATES: [Var; 12] = [
+    Var::YM,
+    Var::VM,
+    Var::EDiss,
+    Var::WExt,
+    Var::YH,
+    Var::VHNow,
+    Var::YR,
+    Var::VRNow,
+    Var::WDrive,
+    Var::VCmd,
+    Var::TSinceDetect,
+    Var::TClock,
+];
 
 /// `x` for a family named `der(x)`, `None` for any other name.
 pub fn derivative_base(name: &str) -> Option<&str> {
@@ -791,6 +891,12 @@ pub fn derivative_of(var: Var) -> Option<Var> {
         Var::DerWExt => Var::WExt,
         Var::DerYH => Var::YH,
         Var::DerVHNow => Var::VHNow,
+        Var::DerYR => Var::YR,
+        Var::DerVRNow => Var::VRNow,
+        Var::DerWDrive => Var::WDrive,
+        Var::DerVCmd => Var::VCmd,
+        Var::DerTSinceDetect => Var::TSinceDetect,
+        Var::DerTClock => Var::TClock,
         _ => return None,
     })
 }
@@ -830,6 +936,8 @@ pub fn state_dependencies(v: &Variable, n: usize) -> Vec<usize> {
     let nodes = n + 1;
     let (p, vel) = (|k: usize| k, |k: usize| nodes + k);
     let [y_m, v_m, e_diss, w_ext, y_h, v_h] = [0, 1, 2, 3, 4, 5].map(|i| 2 * nodes + i);
+    // the robot's states (issue 18)
+    let [y_r, v_r, w_drive, v_cmd, t_since, t_clock] = [6, 7, 8, 9, 10, 11].map(|i| 2 * nodes + i);
     let all_p = || (0..nodes).map(p);
     let all_v = || (0..nodes).map(vel);
     let k = v.index;
@@ -854,19 +962,32 @@ pub fn state_dependencies(v: &Variable, n: usize) -> Vec<usize> {
         Var::YH => vec![y_h],
         Var::VHNow | Var::DerYH => vec![v_h],
         Var::EpsN | Var::EpsRel | Var::EJoint | Var::EGrav => all_p().collect(),
-        Var::EKin => all_v().chain([v_m, v_h]).collect(),
-        Var::EPot => all_p().chain([y_m, y_h]).collect(),
-        Var::EGround | Var::MBase => vec![p(0), p(1)],
-        Var::FBase => vec![p(0)],
+        Var::EKin => all_v().chain([v_m, v_h, v_r]).collect(),
+        Var::EPot => all_p().chain([y_m, y_h, y_r]).collect(),
+        Var::EGround => vec![p(0), p(1), y_r],
+        Var::MBase => vec![p(0), p(1)],
+        Var::FBase => vec![p(0), y_r],
         Var::FC => vec![p(n), y_h],
         Var::EContact => vec![p(n), y_h, v_h],
         Var::EBalance => all_p()
             .chain(all_v())
-            .chain([y_m, v_m, e_diss, w_ext, y_h, v_h])
+            .chain([y_m, v_m, e_diss, w_ext, y_h, v_h, y_r, v_r, w_drive])
             .collect(),
-        // the inverse mass matrix is dense: every acceleration sees every node, the cable and
-        // the contact
-        Var::ATip | Var::DerV => all_p().chain(all_v()).chain([y_m, v_m, y_h]).collect(),
+        // the inverse mass matrix is dense: every acceleration sees every node, the cable,
+        // the contact and the robot's anchor
+        Var::ATip | Var::DerV => all_p().chain(all_v()).chain([y_m, v_m, y_h, y_r]).collect(),
+        // the robot (issue 18): the drive on v_cmd − v_R_now (while linear); its reaction F_base
+        Var::YR | Var::DR => vec![y_r],
+        Var::VRNow | Var::DerYR => vec![v_r],
+        Var::WDrive => vec![w_drive],
+        Var::VCmd => vec![v_cmd],
+        Var::TSinceDetect => vec![t_since],
+        Var::TClock => vec![t_clock],
+        Var::TDetect => vec![t_since, t_clock],
+        Var::FDrive => vec![v_r, v_cmd],
+        Var::DerVRNow => vec![p(0), y_r, v_r, v_cmd],
+        Var::DerWDrive => vec![v_r, v_cmd],
+        Var::FCEnd => vec![p(n), y_h],
         Var::DerP => vec![vel(k)],
         Var::DerVM => vec![p(n), vel(n), y_m, v_m],
         Var::DerEDiss => all_v().chain([p(n), y_m, v_m]).collect(),
@@ -920,6 +1041,16 @@ macro_rules! param_place {
             Var::DH => Some(Place::Real(& $($mut_)? p.d_h)),
             Var::AlphaStop => p.alpha_stop.$get(i).map(Place::Real),
             Var::KStop => Some(Place::Real(& $($mut_)? p.k_stop)),
+            Var::Robot => Some(Place::Flag(& $($mut_)? p.robot)),
+            Var::MRobot => Some(Place::Real(& $($mut_)? p.m_r)),
+            Var::VR => Some(Place::Real(& $($mut_)? p.v_r)),
+            Var::OmegaR => Some(Place::Real(& $($mut_)? p.omega_r)),
+            Var::FRMax => Some(Place::Real(& $($mut_)? p.f_r_max)),
+            Var::FDetect => Some(Place::Real(& $($mut_)? p.f_detect)),
+            Var::AlphaDetect => Some(Place::Real(& $($mut_)? p.alpha_detect)),
+            Var::TReact => Some(Place::Real(& $($mut_)? p.t_react)),
+            Var::ABrake => Some(Place::Real(& $($mut_)? p.a_brake)),
+            Var::Clamped => Some(Place::Flag(& $($mut_)? p.clamped)),
             Var::YLStart => p.q_start.$get(0).map(Place::Real),
             Var::Theta1Start => p.q_start.$get(1).map(Place::Real),
             Var::AlphaStart => p.q_start.$get(2 + i).map(Place::Real),

@@ -15,9 +15,9 @@
 //!   names a variable, not an expression such as `N − 1`); likewise `N_nodes` = `N + 1`, the
 //!   length of the per-node arrays (the Model Exchange states `p`, `v` and their derivatives),
 //!   with value reference [`N_NODES_VR`];
-//! - `z`, the `N + 2` event indicators of Model Exchange (the layout of
+//! - `z`, the `N + 4` event indicators of Model Exchange (the layout of
 //!   `Chain::event_indicators`), is an FMI 3.0 variable of its own with value reference
-//!   [`Z_VR`], sized by a fourth structural parameter `N_indicators` = `N + 2`
+//!   [`Z_VR`], sized by a fourth structural parameter `N_indicators` = `N + 4`
 //!   ([`N_INDICATORS_VR`]) (*forced*: an `<EventIndicator>` names a variable); it is not in the
 //!   shared table, so the FMI 2.0 description (which counts its indicators) does not change;
 //! - variability: as in the table, except that a non-Real `continuous` family is `discrete`
@@ -35,7 +35,7 @@ pub const N_JOINTS_VR: u32 = 1000;
 /// Value reference of `N_nodes`, outside the family indices like [`N_JOINTS_VR`].
 pub const N_NODES_VR: u32 = 1001;
 
-/// Value reference of `N_indicators` = `N + 2`, the length of `z`.
+/// Value reference of `N_indicators` = `N + 4`, the length of `z`.
 pub const N_INDICATORS_VR: u32 = 1002;
 
 /// Value reference of `z`, the event indicators (Model Exchange).
@@ -86,9 +86,9 @@ pub enum Kind3 {
     NJoints,
     /// `N_nodes = N + 1`.
     NNodes,
-    /// `N_indicators = N + 2`.
+    /// `N_indicators = N + 4`.
     NIndicators,
-    /// `z`: the `N + 2` event indicators.
+    /// `z`: the `N + 4` event indicators.
     EventIndicators,
 }
 
@@ -133,7 +133,7 @@ impl Variable3 {
             Kind3::Family(_) | Kind3::EventIndicators => None,
             Kind3::NJoints => Some(n - 1),
             Kind3::NNodes => Some(n + 1),
-            Kind3::NIndicators => Some(n + 2),
+            Kind3::NIndicators => Some(n + 4),
         }
     }
 
@@ -172,8 +172,8 @@ impl Variable3 {
                               continuous states p, v and their derivatives); follows N (setting \
                               it to anything but N + 1 is an error)"
                 .to_string(),
-            Kind3::NIndicators => "Number of event indicators N + 2, the length of z; follows \
-                                   N (setting it to anything but N + 2 is an error)"
+            Kind3::NIndicators => "Number of event indicators N + 4, the length of z; follows \
+                                   N (setting it to anything but N + 4 is an error)"
                 .to_string(),
             Kind3::EventIndicators => "Event indicators of Model Exchange: z[1], z[2] the \
                                        impactor cable's (slack/taut, force clipped), z[3] the \
@@ -252,7 +252,7 @@ impl Variable3 {
         self.is_structural() || self.family().is_some_and(Family::has_start)
     }
 
-    /// Its shape: scalar, or an array of `N`, `N − 1` or `N + 1` (`z`, of `N + 2`, has no
+    /// Its shape: scalar, or an array of `N`, `N − 1` or `N + 1` (`z`, of `N + 4`, has no
     /// table shape: `None`).
     pub fn shape(&self) -> Option<Shape> {
         match self.kind {
@@ -262,20 +262,20 @@ impl Variable3 {
         }
     }
 
-    /// Its size as a formula: "scalar", "N", "N - 1", "N + 1", "N + 2".
+    /// Its size as a formula: "scalar", "N", "N - 1", "N + 1", "N + 4".
     pub fn size_formula(&self) -> &'static str {
         match self.shape() {
             Some(Shape::Scalar) => "scalar",
             Some(Shape::PerLink) => "N",
             Some(Shape::PerJoint) => "N - 1",
             Some(Shape::PerNode) => "N + 1",
-            None => "N + 2",
+            None => "N + 4",
         }
     }
 
     /// Number of values for `n` links (1 for a scalar).
     pub fn count(&self, n: usize) -> usize {
-        self.shape().map_or(n + 2, |s| s.count(n))
+        self.shape().map_or(n + 4, |s| s.count(n))
     }
 
     /// Value reference of the structural parameter that holds the array's length, if an array.

@@ -53,20 +53,27 @@ fn unknowns(n: usize) -> Vec<(String, Vec<String>)> {
 
 #[test]
 fn unknowns_change_with_an_input_or_a_state_exactly_when_they_declare_it() {
-    // (N, impactor, body region with an end stop on every joint, time of the check)
+    // (N, impactor, body region with an end stop on every joint, robot, time of the check)
     let configs = [
         // the short beam settles fast: check it while it still moves
-        (2, false, false, 0.05),
-        (6, false, false, 0.3),
+        (2, false, false, false, 0.05),
+        (6, false, false, false, 0.3),
         // the cable taut (from 0.225 s until the mass rebounds)
-        (6, true, false, 0.25),
+        (6, true, false, false, 0.25),
         // in contact from about 0.1 s (gap 1 mm at 0.01 m/s) until the body rebounds
-        (6, false, true, 0.12),
-        (12, false, false, 0.3),
+        (6, false, true, false, 0.12),
+        // the robot (issue 18) at 0.25 m/s: in contact from 4 ms, the yield detected a few
+        // ms later, braking from 5 ms after that for 50 ms; checked while it brakes
+        (6, false, true, true, 0.03),
+        (12, false, false, false, 0.3),
     ];
     // (unknown, state) pairs seen to act at N = 6, over its three configurations
     let mut seen: HashSet<(String, String)> = HashSet::new();
-    for (n, impactor, contact, t_check) in configs {
+    // the unknowns of the robot (issue 18), constant with it off, and the inputs seen to act
+    // on them
+    let robot_only = ["der(v_R_now)"];
+    let mut seen_inputs: HashSet<(String, String)> = HashSet::new();
+    for (n, impactor, contact, robot, t_check) in configs {
         let mut inst = Instance::new(n).unwrap();
         if impactor {
             inst.set_by_name("impactor", 1.0).unwrap();
@@ -80,6 +87,11 @@ fn unknowns_change_with_an_input_or_a_state_exactly_when_they_declare_it() {
                     .unwrap();
             }
         }
+        if robot {
+            for (name, value) in [("robot", 1.0), ("alpha_detect", 1e-3), ("t_react", 5e-3)] {
+                inst.set_by_name(name, value).unwrap();
+            }
+        }
         // at rest at the equilibrium under T_r, then a step of the tip torque (so that the
         // power of M_r in der(W_ext) sees omega_tip): the beam moves and every unknown is
         // generic at the check
@@ -87,6 +99,16 @@ fn unknowns_change_with_an_input_or_a_state_exactly_when_they_declare_it() {
         inst.initialize().unwrap();
         inst.set_by_name("M_r", 0.05).unwrap();
         inst.advance(0.0, t_check).unwrap();
+        if robot {
+            assert_eq!(
+                (
+                    inst.get_by_name("detected").unwrap(),
+                    inst.get_by_name("stopped").unwrap()
+                ),
+                (1.0, 0.0),
+                "the robot brakes at the check"
+            );
+        }
         // the mode the laws give here (the cable taut, the contact closed), as a Model
         // Exchange importer has it after handling the events: the held mode the derivatives
         // use is the laws' own
@@ -119,12 +141,20 @@ fn unknowns_change_with_an_input_or_a_state_exactly_when_they_declare_it() {
                 if deps.iter().any(|d| d == input) {
                     // a direct feedthrough must be visible, far above rounding: an
                     // acceleration changes by the input over an effective mass, a power by
-                    // the input times a velocity (tiny where the beam has come to rest)
-                    assert!(
-                        (a - b).abs() > 1e-6 * a.abs().max(b.abs()).max(1.0)
-                            || (a - b).abs() > 0.5 * a.abs().max(b.abs()),
-                        "N={n}: {name} declares {input} but did not change ({b} -> {a})"
-                    );
+                    // the input times a velocity (tiny where the beam has come to rest);
+                    // the robot's only with the robot on (seen in at least one configuration)
+                    let visible = (a - b).abs() > 1e-6 * a.abs().max(b.abs()).max(1.0)
+                        || (a - b).abs() > 0.5 * a.abs().max(b.abs());
+                    if robot_only.contains(&name.as_str()) {
+                        if visible {
+                            seen_inputs.insert((name.clone(), input.to_string()));
+                        }
+                    } else {
+                        assert!(
+                            visible,
+                            "N={n}: {name} declares {input} but did not change ({b} -> {a})"
+                        );
+                    }
                 } else {
                     assert_eq!(
                         a.to_bits(),
@@ -144,7 +174,11 @@ fn unknowns_change_with_an_input_or_a_state_exactly_when_they_declare_it() {
         let mut x = vec![0.0; m];
         inst.simulation().unwrap().continuous_states(&mut x);
         for (s, state) in state_names(n).iter().enumerate() {
-            assert_eq!(inst.get_by_name(state).unwrap().to_bits(), x[s].to_bits());
+            assert_eq!(
+                inst.get_by_name(state).unwrap().to_bits(),
+                x[s].to_bits(),
+                "N={n}: {state}"
+            );
             let mut moved = x.clone();
             moved[s] += 1e-6 * x[s].abs().max(1.0);
             let sim = inst.simulation_mut().unwrap();
@@ -178,7 +212,14 @@ fn unknowns_change_with_an_input_or_a_state_exactly_when_they_declare_it() {
     // elongation in der(E_diss): its dissipation (F_d - k_d e) de/dt is c_d (de/dt)^2 while
     // the cable pulls and -k_d e de/dt only while its force is clipped at 0 (the drop mass
     // rebounding faster than the cable relaxes), a regime this run never enters
-    let only_when_clipped = ["der(E_diss) on p[6]", "der(E_diss) on y_m"];
+    // Likewise the robot's terms that act only once it has stopped (the run checks it while
+    // it brakes): F_c_end
+    let only_when_clipped = [
+        "der(E_diss) on p[6]",
+        "der(E_diss) on y_m",
+        "F_c_end on p[6]",
+        "F_c_end on y_H",
+    ];
     let mut unseen = Vec::new();
     for (name, deps) in unknowns(6) {
         for d in deps.iter().filter(|d| state_names(6).contains(d)) {
@@ -193,5 +234,9 @@ fn unknowns_change_with_an_input_or_a_state_exactly_when_they_declare_it() {
     assert!(
         unseen.is_empty(),
         "declared but never seen to act: {unseen:?}"
+    );
+    assert!(
+        seen_inputs.contains(&("der(v_R_now)".to_string(), "y_base".to_string())),
+        "der(v_R_now) never seen to feel y_base"
     );
 }

@@ -38,7 +38,7 @@ fn root_attributes_and_element_order_follow_the_xsd() {
         assert_eq!(root.attr("fmiVersion"), Some("2.0"));
         assert_eq!(root.attr("modelName"), Some("sstruct"));
         assert_eq!(root.attr("variableNamingConvention"), Some("structured"));
-        let indicators = (n + 2).to_string();
+        let indicators = (n + 4).to_string();
         assert_eq!(
             root.attr("numberOfEventIndicators"),
             Some(indicators.as_str())
@@ -430,7 +430,7 @@ fn model_structure_points_at_the_right_variables_with_real_dependencies() {
             .iter()
             .cloned()
             .chain((0..=n).map(v))
-            .chain(["y_m".into(), "v_m".into(), "y_H".into()])
+            .chain(["y_m".into(), "v_m".into(), "y_H".into(), "y_R".into()])
             .collect();
         let ordered = |mut s: Vec<String>| {
             s.sort_by_key(|x| index_of(x));
@@ -449,11 +449,13 @@ fn model_structure_points_at_the_right_variables_with_real_dependencies() {
             // spot checks of the state part (the runtime test checks all of them)
             let want: Option<Vec<String>> = match name.as_str() {
                 "y_tip" => Some(vec![p(n)]),
-                "y_l" | "F_base" => Some(vec![p(0)]),
+                "y_l" => Some(vec![p(0)]),
+                "F_base" => Some(vec![p(0), "y_R".into()]),
                 "theta[1]" => Some(vec![p(0), p(1)]),
                 "a_tip" => Some(dense.clone()),
                 "E_grav" | "E_joint" | "eps_rel" => Some(all_p.clone()),
-                "y_m" | "v_m" | "E_diss" | "W_ext" | "y_H" | "v_H_now" => Some(vec![name.clone()]),
+                "y_m" | "v_m" | "E_diss" | "W_ext" | "y_H" | "v_H_now" | "y_R" | "v_R_now"
+                | "W_drive" => Some(vec![name.clone()]),
                 "N" | "theta_valid" | "F_c_max" | "theta_max" | "alpha_max" => Some(vec![]),
                 _ => None,
             };
@@ -480,6 +482,14 @@ fn model_structure_points_at_the_right_variables_with_real_dependencies() {
                 "W_ext" => (vec!["T_r", "M_r"], vec![v(n - 1), v(n)]),
                 "y_H" => (vec![], vec!["v_H_now".into()]),
                 "v_H_now" => (vec![], vec![p(n), "y_H".into()]),
+                // the robot (issue 18): its servo on v_cmd − v_R_now, its reaction F_base
+                "y_R" => (vec![], vec!["v_R_now".into()]),
+                "v_R_now" => (
+                    vec!["y_base"],
+                    vec![p(0), "y_R".into(), "v_R_now".into(), "v_cmd".into()],
+                ),
+                "W_drive" => (vec![], vec!["v_R_now".into(), "v_cmd".into()]),
+                "v_cmd" | "t_since_detect" | "t_clock" => (vec![], vec![]),
                 other => panic!("unexpected state {other}"),
             };
             assert_eq!(inputs, want_inputs, "input dependencies of {name}");
@@ -600,8 +610,8 @@ fn committed_model_description_is_up_to_date() {
 
 #[test]
 fn dependency_lists_are_exact_up_to_their_bound_and_all_knowns_past_it() {
-    // der(v[0]) depends on 2 (N + 1) + 3 states and 4 inputs: listed at N = 200 (409 + 4), left
-    // out (= every known) at N = 300 (609 + 4 > MAX_LISTED_DEPENDENCIES)
+    // der(v[0]) depends on 2 (N + 1) + 4 states and 4 inputs: listed at N = 200 (410 + 4), left
+    // out (= every known) at N = 300 (610 + 4 > MAX_LISTED_DEPENDENCIES)
     for (n, listed) in [(200, true), (300, false)] {
         let xml = model_description(n);
         let root = parse(&xml);
@@ -618,7 +628,7 @@ fn dependency_lists_are_exact_up_to_their_bound_and_all_knowns_past_it() {
             Some(d) => {
                 assert!(listed, "N = {n}");
                 let count = d.split_whitespace().count();
-                assert_eq!(count, 2 * (n + 1) + 3 + 4);
+                assert_eq!(count, 2 * (n + 1) + 4 + 4);
                 assert!(count <= description::MAX_LISTED_DEPENDENCIES);
             }
             None => assert!(!listed, "N = {n}: dependencies missing"),

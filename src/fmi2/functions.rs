@@ -827,7 +827,7 @@ pub unsafe extern "C" fn fmi2GetDerivatives(
     )
 }
 
-/// `fmi2GetEventIndicators`: `N + 2` indicators, each ≥ 0 while the mode holds.
+/// `fmi2GetEventIndicators`: `N + 4` indicators, each ≥ 0 while the mode holds.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetEventIndicators(
     c: fmi2Component,

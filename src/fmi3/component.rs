@@ -187,7 +187,7 @@ impl Component3 {
             Some(Shape::PerLink) => format!("{c} elements (N = {})", self.core.n),
             Some(Shape::PerJoint) => format!("{c} elements (N - 1 with N = {})", self.core.n),
             Some(Shape::PerNode) => format!("{c} elements (N + 1 with N = {})", self.core.n),
-            None => format!("{c} elements (N + 2 with N = {})", self.core.n),
+            None => format!("{c} elements (N + 4 with N = {})", self.core.n),
         }
     }
 
@@ -328,7 +328,7 @@ impl Component3 {
                     let rule = match v.kind {
                         Kind3::NJoints => "N - 1",
                         Kind3::NNodes => "N + 1",
-                        _ => "N + 2",
+                        _ => "N + 4",
                     };
                     return Err(format!(
                         "{name} = {x} is refused: it is {rule} = {want} and follows N (set N \

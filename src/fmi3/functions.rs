@@ -1495,7 +1495,7 @@ pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) 
     )
 }
 
-/// `fmi3SetContinuousStates`: `2 (N + 1) + 6` states in the order of the
+/// `fmi3SetContinuousStates`: `2 (N + 1) + 12` states in the order of the
 /// `<ContinuousStateDerivative>` elements (`p`, `v`, `y_m`, `v_m`, `E_diss`, `W_ext`, `y_H`,
 /// `v_H_now`); Discard (nothing taken) if one is not finite.
 #[no_mangle]
@@ -1538,7 +1538,7 @@ pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
     )
 }
 
-/// `fmi3GetEventIndicators`: `N + 2` indicators (the variable `z`), each ≥ 0 while the mode
+/// `fmi3GetEventIndicators`: `N + 4` indicators (the variable `z`), each ≥ 0 while the mode
 /// holds.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetEventIndicators(
@@ -1602,7 +1602,7 @@ pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
     )
 }
 
-/// `fmi3GetNumberOfEventIndicators`: `N + 2` for the configured `N`.
+/// `fmi3GetNumberOfEventIndicators`: `N + 4` for the configured `N`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
     instance: fmi3Instance,
@@ -1621,7 +1621,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
     )
 }
 
-/// `fmi3GetNumberOfContinuousStates`: `2 (N + 1) + 6` for the configured `N`.
+/// `fmi3GetNumberOfContinuousStates`: `2 (N + 1) + 12` for the configured `N`.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
     instance: fmi3Instance,

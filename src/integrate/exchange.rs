@@ -154,7 +154,7 @@ impl Simulation {
     /// [`crate::model::chain::Chain::derivative_in`] the located RK4 integrates; where the mode
     /// is the laws' own, the very bits the plain RK4's [`crate::model::chain::Chain::derivative`]
     /// gives). Writes [`continuous_state_count`] values; `scratch` holds the full state's
-    /// derivative (length `2 (N + 1) + 9`).
+    /// derivative (length `2 (N + 1) + 15`).
     pub fn continuous_derivatives(&self, scratch: &mut [f64], out: &mut [f64]) {
         self.chain
             .derivative_in(&self.x, self.loads, &self.regimes, scratch);
@@ -202,7 +202,7 @@ impl Simulation {
 
     /// `J · (dx, du)` in the continuous states (`dx`, [`continuous_state_count`] values) and the
     /// inputs (`du`), in the held mode, into `out`; `scratch` holds two full states (length
-    /// `2 (2 (N + 1) + 9)`). See [`jacobian::directional_derivative`].
+    /// `2 (2 (N + 1) + 15)`). See [`jacobian::directional_derivative`].
     pub fn directional_derivative(
         &self,
         dx: &[f64],

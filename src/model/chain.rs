@@ -847,8 +847,7 @@ impl Chain {
         match &self.robot {
             Some(r) => {
                 let regime = self.robot_regime(x, loads);
-                let f_base = self.base_reaction(x, loads).0;
-                r.force_in(regime, &self.robot_state(x), f_base, self.reference.f_hold)
+                r.force_in(regime, &self.robot_state(x), self.reference.f_hold)
             }
             None => 0.0,
         }
@@ -926,16 +925,10 @@ impl Chain {
             impactor,
             contact_spring,
             contact_kinetic,
-            dissipated: if self.robot.is_some() {
-                x[lay.e_diss()] + brake
-            } else {
-                x[lay.e_diss()]
-            },
-            external_work: if self.robot.is_some() {
-                x[lay.w_ext()] + drive_work
-            } else {
-                x[lay.w_ext()]
-            },
+            dissipated: x[lay.e_diss()],
+            external_work: x[lay.w_ext()],
+            drive_work,
+            brake,
         }
     }
 

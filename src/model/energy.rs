@@ -21,12 +21,15 @@ pub struct Energies {
     pub contact_spring: f64,
     /// Kinetic energy of the body region, `½ m_H v_H²` (already counted in `kinetic`).
     pub contact_kinetic: f64,
-    /// Energy dissipated so far by joint and cable damping (and, once the robot has stopped, by
-    /// its brakes: its kinetic energy at the stop).
+    /// Energy dissipated so far by joint and cable damping.
     pub dissipated: f64,
-    /// Work done on the beam so far by the inputs `T_r`, `M_r` (and by the robot's drive,
-    /// `W_drive`, with the robot on).
+    /// Work done on the beam so far by the inputs `T_r`, `M_r`.
     pub external_work: f64,
+    /// Work done so far by the robot's drive, `W_drive` (issue 18; 0 without the robot).
+    pub drive_work: f64,
+    /// Energy the robot's brakes took when it stopped, its kinetic energy then (0 before and
+    /// without the robot).
+    pub brake: f64,
 }
 
 impl Energies {
@@ -39,8 +42,11 @@ impl Energies {
     pub fn contact(&self) -> f64 {
         self.contact_spring + self.contact_kinetic
     }
-    /// The conserved balance `E_kin + E_pot + E_diss − W_ext` (J).
+    /// The conserved balance `E_kin + E_pot + E_diss − W_ext` (J), with the robot on also
+    /// `+ E_brake − W_drive`.
     pub fn balance(&self) -> f64 {
-        self.kinetic + self.potential() + self.dissipated - self.external_work
+        self.kinetic + self.potential() + self.dissipated + self.brake
+            - self.external_work
+            - self.drive_work
     }
 }

@@ -136,8 +136,7 @@ pub fn directional_derivative(
                 Drive::Linear => r.m_r * r.omega_r * (dx[lay.v_cmd()] - dx[lay.v_r()]),
                 Drive::High | Drive::Low => 0.0,
             };
-            let f_base = chain.base_reaction(x, loads).0;
-            let f_drive = r.force_in(regimes.robot, &s, f_base, chain.reference().f_hold);
+            let f_drive = r.force_in(regimes.robot, &s, chain.reference().f_hold);
             out_ext[9] = dx[lay.v_r()];
             out_ext[10] = (d_f_drive - d_f_base) / r.m_r;
             out_ext[11] = d_f_drive * s.v_r + f_drive * dx[lay.v_r()];
@@ -192,8 +191,7 @@ pub fn adjoint_derivative(
         if regimes.robot.phase != Phase::Stopped {
             let s = chain.robot_state(x);
             let (w_y, w_v, w_w) = (w_ext[9], w_ext[10], w_ext[11]);
-            let f_base = chain.base_reaction(x, loads).0;
-            let f_drive = r.force_in(regimes.robot, &s, f_base, chain.reference().f_hold);
+            let f_drive = r.force_in(regimes.robot, &s, chain.reference().f_hold);
             // ∂F_drive/∂v_cmd = −∂F_drive/∂v_R = m_R omega_R while linear
             let gain = match regimes.robot.drive {
                 Drive::Linear => r.m_r * r.omega_r,

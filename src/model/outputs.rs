@@ -83,8 +83,8 @@ pub struct RobotOutputs {
     pub y_r: f64,
     /// Velocity of the robot `v_R_now` (m/s); 0 while the brakes hold it.
     pub v_r_now: f64,
-    /// Drive force `F_drive` (N, +y): `F_hold + clip(m_R omega_R (v_cmd − v_R_now), ±F_R_max)`,
-    /// the brakes' hold once stopped.
+    /// Drive force `F_drive` (N, +y): `F_hold + clip(m_R omega_R (v_cmd − v_R_now), ±F_R_max)`;
+    /// 0 once stopped (the brakes hold the robot).
     pub f_drive: f64,
     /// Whether a contact has been detected.
     pub detected: bool,

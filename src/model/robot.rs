@@ -206,11 +206,12 @@ impl Robot {
     }
 
     /// The drive force `F_drive` (N, +y) in regimes `r`, the clip frozen (continued past its
-    /// switches): `F_hold + clip(u)`; while stopped, the brakes' hold, `f_base` itself.
+    /// switches): `F_hold + clip(u)`; 0 once stopped (the brakes hold the robot, the drive is
+    /// off).
     #[inline]
-    pub fn force_in(&self, r: RobotRegime, s: &RobotState, f_base: f64, f_hold: f64) -> f64 {
+    pub fn force_in(&self, r: RobotRegime, s: &RobotState, f_hold: f64) -> f64 {
         match (r.phase, r.drive) {
-            (Phase::Stopped, _) => f_base,
+            (Phase::Stopped, _) => 0.0,
             (_, Drive::Linear) => f_hold + self.demand(s),
             (_, Drive::High) => f_hold + self.f_r_max,
             (_, Drive::Low) => f_hold - self.f_r_max,
@@ -219,14 +220,16 @@ impl Robot {
 
     /// The robot block's derivatives in regimes `r` under the link's reaction `f_base` (N):
     /// `[v_R, (F_drive − F_base)/m_R, F_drive v_R, −a_brake | 0, 1 | 0, 1]`; frozen (zero rates
-    /// but the clocks) while stopped.
+    /// but the clocks' and the ramp's) while stopped.
     #[inline]
     pub fn rates_in(&self, r: RobotRegime, s: &RobotState, f_base: f64, f_hold: f64) -> RobotRates {
         let clock = if r.phase == Phase::Moving { 0.0 } else { 1.0 };
         if r.phase == Phase::Stopped {
-            return [0.0, 0.0, 0.0, 0.0, clock, 1.0];
+            // the ramp goes on below 0, unused: it takes the state away from the stop's switch
+            // (`v_cmd = 0`), so that no rounding of the state can undo the stop
+            return [0.0, 0.0, 0.0, -self.a_brake, clock, 1.0];
         }
-        let f_drive = self.force_in(r, s, f_base, f_hold);
+        let f_drive = self.force_in(r, s, f_hold);
         let ramp = if r.phase == Phase::Braking {
             -self.a_brake
         } else {

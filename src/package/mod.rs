@@ -520,7 +520,7 @@ rule: every joint yields at the tip load T* = 2.977 N, gravity included.</p>
             v.vr,
             description::type_name(f.ty),
             description::causality_name(f.causality),
-            description::variability_name(f.variability),
+            description::family_variability_name(f),
             html(f.unit.map_or("", |u| u.name())),
             html(&start),
             html(&v.description()),

@@ -11,9 +11,22 @@ pub fn state_names(n: usize) -> Vec<String> {
         .map(|k| format!("p[{k}]"))
         .chain((0..=n).map(|k| format!("v[{k}]")))
         .chain(
-            ["y_m", "v_m", "E_diss", "W_ext", "y_H", "v_H_now"]
-                .iter()
-                .map(|s| s.to_string()),
+            [
+                "y_m",
+                "v_m",
+                "E_diss",
+                "W_ext",
+                "y_H",
+                "v_H_now",
+                "y_R",
+                "v_R_now",
+                "W_drive",
+                "v_cmd",
+                "t_since_detect",
+                "t_clock",
+            ]
+            .iter()
+            .map(|s| s.to_string()),
         )
         .collect()
 }
