@@ -245,3 +245,76 @@ fn static_curve_c_is_the_core_statics() {
         "stiffness below yield {stiff} N/m, above {soft} N/m"
     );
 }
+
+#[test]
+fn robot_c_sets_the_robot_by_name_refuses_bad_values_and_agrees_with_the_rust_core() {
+    let Some(exe) = build(Lang::C, "robot.c", "robot", true, &[]) else {
+        return;
+    };
+    let out = run(&exe, &[]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let err = String::from_utf8_lossy(&out.stderr);
+    eprintln!("robot.c:\n{text}{err}");
+    for name in [
+        "m_R",
+        "v_R",
+        "omega_R",
+        "F_R_max",
+        "F_detect",
+        "alpha_detect",
+        "t_react",
+        "a_brake",
+    ] {
+        assert!(
+            err.lines()
+                .any(|l| l.starts_with(&format!("refused: sstruct_set: {name} = "))),
+            "the refusal names {name}: {err}"
+        );
+    }
+    // the same run in the Rust core
+    let p = Params {
+        contact: true,
+        clamped: true,
+        m_h: 0.6,
+        k_h: 75e3,
+        v_h: 0.0,
+        d_h: 1e-3,
+        k_gnd_l: 1e9,
+        k_gnd_r: 1e7,
+        g: 0.0,
+        robot: true,
+        omega_r: 1e4,
+        f_r_max: 1e9,
+        v_r: 0.05,
+        f_detect: 20.0,
+        t_react: 0.02,
+        a_brake: 5.0,
+        h_int: 2e-6,
+        locate_events: true,
+        k: vec![1e7; 5],
+        ..Params::defaults(6)
+    };
+    let mut sim = Simulation::new(p, Loads::default(), 0.0).unwrap();
+    for k in 1..=66 {
+        sim.advance_to(1e-3 * k as f64).unwrap();
+    }
+    let o = sim.outputs();
+    for (key, rust) in [
+        ("F_c_max", o.f_c_max),
+        ("F_c_end", o.robot.f_c_end),
+        ("t_detect", o.robot.t_detect),
+        ("d_R", o.robot.d_r),
+        ("detected", 1.0),
+        ("stopped", 1.0),
+        ("E_balance", o.energies.balance()),
+    ] {
+        let c = field(&text, key);
+        assert!(
+            (c - rust).abs() <= 1e-12 * rust.abs().max(1e-3),
+            "{key}: C API {c:e} vs Rust core {rust:e}"
+        );
+    }
+    // the clamped stop's closed form (tests/model_robot.rs argues the 2 %)
+    let formula = field(&text, "formula");
+    assert!((field(&text, "F_c_end") / formula - 1.0).abs() <= 0.02);
+}

@@ -378,3 +378,51 @@ fn a_serialized_state_in_mid_contact_carries_the_body_the_maxima_and_the_base() 
         assert_eq!(fmi2FreeFMUstate(fresh.c, &mut s2), fmi2OK);
     }
 }
+
+/// Issue 18: a state serialized mid-stop (the robot has detected the hand and is braking)
+/// restores in a fresh instance and continues bit for bit through the stop's end: the phase is
+/// in the continuous states, the sensors' reference in the record (format version 3).
+#[test]
+fn a_robot_serialized_mid_stop_continues_bit_for_bit() {
+    let fmu = Fmu::new(6);
+    for (name, v) in [
+        ("m_H", 0.6),
+        ("K_H", 75e3),
+        ("v_H", 0.0),
+        ("v_R", 0.3),
+        ("alpha_detect", 3e-3),
+        ("t_react", 0.01),
+        ("a_brake", 20.0),
+        ("alpha_stop[1]", 0.05),
+    ] {
+        assert_eq!(fmu.set_real(name, v), fmi2OK, "{name}");
+    }
+    for flag in ["contact", "robot", "locate_events"] {
+        assert_eq!(fmu.set_bool(flag, true), fmi2OK, "{flag}");
+    }
+    fmu.init(0.0, None);
+    run(&fmu, 0.0, 20, 1e-3);
+    // detected (within ~6 ms of contact), the stop begun (t_react later), not yet ended (0.3
+    // m/s at 20 m/s² takes 15 ms)
+    let robot = |f: &Fmu| {
+        let vr = [f.vr("detected"), f.vr("stopped")];
+        let mut b = [fmi2False; 2];
+        unsafe { assert_eq!(fmi2GetBoolean(f.c, vr.as_ptr(), 2, b.as_mut_ptr()), fmi2OK) };
+        (b[0] == fmi2True, b[1] == fmi2True)
+    };
+    assert_eq!(robot(&fmu), (true, false), "mid-stop at 20 ms");
+    let t1 = fmu.real("time");
+    let mut s = get_state(&fmu);
+    let bytes = serialize(&fmu, s);
+    let first = run(&fmu, t1, 30, 1e-3);
+    assert_eq!(robot(&fmu), (true, true), "stopped by 50 ms");
+    let fresh = Fmu::new(6);
+    let (st, mut s2) = deserialize(&fresh, &bytes);
+    assert_eq!(st, fmi2OK, "{:?}", fresh.log());
+    unsafe { assert_eq!(fmi2SetFMUstate(fresh.c, s2), fmi2OK) };
+    assert_eq!(run(&fresh, t1, 30, 1e-3), first);
+    unsafe {
+        assert_eq!(fmi2FreeFMUstate(fmu.c, &mut s), fmi2OK);
+        assert_eq!(fmi2FreeFMUstate(fresh.c, &mut s2), fmi2OK);
+    }
+}
