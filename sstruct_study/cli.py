@@ -46,6 +46,18 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--designs", default="s,rigid", help="comma-separated: s (S-structure, Table 1 preloads, the stops), rigid, s-nostops (default s,rigid)")
     s.add_argument("--preloads", default=None, help="also study an S-structure with these preloads M0[1..N-1], N m, comma-separated")
     s.add_argument("--traces", type=int, default=2, help="regions per design with a force-time trace (default 2)")
+    # issue 18: the robot in the loop (sstruct_study/robot.py; defaults and sources in docs/collision.md)
+    from .robot import Robot
+
+    rb = Robot()
+    s.add_argument("--robot", action="store_true", help="the robot in the loop: a robot of mass m_R carries the link, detects the contact, reacts and brakes; designs rigid + force detection, S + yield detection, S + force detection")
+    s.add_argument("--contact", default="both", choices=("transient", "clamped", "both"), help="with --robot: free (transient) or clamped (quasi-static) contact, or both (default both)")
+    s.add_argument("--contact-area", default="", metavar="[REGION:]CM2,...", help="with --robot: contact area A (cm²) for p = F/A, one number for every region or REGION:CM2 pairs (default: 1 cm² hand and arms, neck; 4 cm² elsewhere)")
+    for flag, name, unit in (("--m-R", "m_R", "kg"), ("--omega-R", "omega_R", "rad/s"), ("--F-R-max", "F_R_max", "N"),
+                             ("--F-detect", "F_detect", "N"), ("--alpha-detect", "alpha_detect", "rad"),
+                             ("--t-react", "t_react", "s"), ("--a-brake", "a_brake", "m/s²")):
+        s.add_argument(flag, type=float, default=getattr(rb, name), dest=name, help=f"with --robot: {name} ({unit}, default {getattr(rb, name):g})")
+    s.add_argument("--react-curve", default="hand", help="with --robot: region of the permissible speed vs t_react plot, or 'none' (default hand)")
     o = sub.add_parser("optimize", help="preloads maximizing the smallest permissible speed over regions")
     _common(o)
     o.add_argument("--load", type=float, default=1.0, help="working tip load for the stiffness constraint, N (default 1)")
@@ -99,8 +111,70 @@ def cmd_regions() -> int:
     return 0
 
 
+def _areas(text: str) -> dict:
+    """``--contact-area``: one number for every region, or REGION:CM2 pairs."""
+    from .robot import AREA, P_QS
+
+    out = {}
+    for item in [x.strip() for x in text.split(",") if x.strip()]:
+        name, _, val = item.rpartition(":")
+        v = float(val)
+        if not (math.isfinite(v) and v > 0):
+            raise ValueError(f"--contact-area must be > 0 cm² (got {item!r})")
+        for r in ([name] if name else list(P_QS) + list(AREA)):
+            out[r] = v
+    return out
+
+
+def cmd_robot_study(a) -> int:
+    import time
+    from dataclasses import replace
+
+    from . import robot as R
+
+    rb = R.Robot(a.m_R, a.omega_R, a.F_R_max, a.t_react, a.a_brake, a.F_detect, a.alpha_detect)
+    regs = [r for r in regions(a.regions) + [custom_region(c) for c in a.custom_region] if r.transient_permitted]
+    contacts = ["transient", "clamped"] if a.contact == "both" else [a.contact]
+    areas = _areas(a.contact_area)
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    speeds = R.study(a.fmu, regs, contacts, rb, areas, rtol=max(a.rtol, 0.01))
+    print(R.table(speeds))
+    m_link = links(FmuBlob.read(a.fmu)) * 0.098
+    print("\nrigid column vs ISO/TS 15066 with m_R + m_link (free robot mass, no detection, transient):")
+    free = replace(rb, omega_R=0.0)
+    for r in regs:
+        area = areas.get(r.name, R.AREA.get(r.name, R.AREA_DEFAULT))
+        ts = R.ts_speed(r, rb, m_link, area)
+        sim = R.permissible(a.fmu, R.FREE_RIGID, r, False, free, area, rtol=0.002)
+        speeds.append(sim)
+        print(f"  {r.name:<10} simulated {sim.v_perm:.3f} m/s, TS formula {ts:.3f} m/s ({100 * (sim.v_perm / ts - 1):+.2f} %)")
+    curve = None
+    if a.react_curve.lower() != "none":
+        rc = [r for r in regs if r.name == a.react_curve]
+        if rc:
+            area = areas.get(rc[0].name, R.AREA.get(rc[0].name, R.AREA_DEFAULT))
+            curve = R.react_curve(a.fmu, rc[0], "clamped" in contacts, rb, area)
+            print(f"\npermissible speed vs t_react ({rc[0].name}, {'clamped' if 'clamped' in contacts else 'transient'}):")
+            for name, pts in curve.items():
+                print(f"  {name:<14} " + "  ".join(f"{1e3 * t:.0f} ms: {v:.3f}" for t, v in pts))
+    from .report import write_csv
+
+    write_csv(out / "robot_speeds.csv", [s.row() for s in speeds])
+    (out / "robot_speeds.txt").write_text(R.table(speeds) + "\n")
+    R.plot(out / "robot_force_time.png", speeds, rb, curve, f"{a.react_curve}: permissible speed vs t_react")
+    print(f"\n{len(speeds)} permissible speeds in {time.perf_counter() - t0:.1f} s; robot: " +
+          ", ".join(f"{k} = {getattr(rb, k):g}" for k in ("m_R", "omega_R", "F_R_max", "F_detect", "alpha_detect", "t_react", "a_brake")))
+    print(f"wrote {out}/robot_speeds.csv, robot_speeds.txt, robot_force_time.png")
+    return 0
+
+
 def cmd_study(a) -> int:
     from .study import run_study
+
+    if a.robot:
+        return cmd_robot_study(a)
 
     s = settings_of(a)
     regs = regions(a.regions) + [custom_region(c) for c in a.custom_region]
