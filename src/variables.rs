@@ -1173,7 +1173,7 @@ mod tests {
                 assert_eq!(derivative_of(d.family.var), Some(state.family.var));
                 assert_eq!(d.name(), format!("der({})", state.name()));
             }
-            assert_eq!(t.state_variable(m - 1).name(), "v_H_now");
+            assert_eq!(t.state_variable(m - 1).name(), "t_clock");
         }
     }
 

@@ -346,7 +346,12 @@ def plot(path, speeds: list[RobotSpeed], robot: Robot, curve: dict | None = None
     n = 2 if curve else 1
     fig, axes = plt.subplots(1, n, figsize=(6.5 * n, 4.5))
     ax = axes[0] if n == 2 else axes
+    # the first two regions' clamped cases (or transient, without clamping), every design
+    shown = list(dict.fromkeys(s.region for s in speeds))[:2]
+    contact = "clamped" if any(s.contact == "clamped" for s in speeds) else "transient"
     for s in speeds:
+        if s.region not in shown or s.contact != contact:
+            continue
         a = s.at
         if a is None or not a.trace:
             continue
@@ -354,7 +359,8 @@ def plot(path, speeds: list[RobotSpeed], robot: Robot, curve: dict | None = None
         if math.isfinite(a.t_detect):
             ax.axvline(1e3 * a.t_detect, color=line.get_color(), ls=":", lw=0.8)
             ax.axvline(1e3 * (a.t_detect + robot.t_react), color=line.get_color(), ls="--", lw=0.8)
-    ax.set_xlabel("time (ms)   dotted: detection, dashed: stop begins")
+    ax.set_xlabel("time (ms); dotted: detection, dashed: stop begins")
+    ax.set_xlim(0, 400)
     ax.set_ylabel("contact force F_c (N)")
     ax.legend(fontsize=6)
     if curve:
