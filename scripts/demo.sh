@@ -12,6 +12,8 @@
 #   python -m sstruct_study study ...            a short collision study (docs/collision.md): a few
 #                                                body regions, coarse speeds, S-structure vs rigid
 #                                                link on a Dask LocalCluster; CSV + PNG in out/study
+#   python -m sstruct_study study --robot ...    the robot in the loop (issue 18): hand and chest,
+#                                                transient and clamped, three designs
 # Extra arguments go to demo/paper.py (e.g. --out DIR, --quick).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -35,3 +37,6 @@ step "the paper through FMPy (demo/paper.py)"
 step "a short collision study (python -m sstruct_study; out/study)"
 .venv/bin/python -m sstruct_study study --fmu fmu/sstruct.fmu --out out/study \
     --regions hand,upper_arm,chest,face --v-range 0.5,8 --n-speeds 6 --rtol 0.05
+step "a short robot study: the robot in the loop (python -m sstruct_study study --robot; out/study)"
+.venv/bin/python -m sstruct_study study --robot --fmu fmu/sstruct.fmu --out out/study \
+    --regions hand,chest --contact both --rtol 0.05 --react-curve none
