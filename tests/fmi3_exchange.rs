@@ -7,7 +7,7 @@
 use sstruct::description3::{state_derivatives, token};
 use sstruct::fmi3::functions::*;
 use sstruct::fmi3::types::*;
-use sstruct::integrate::exchange::{continuous_state_count, event_indicator_count};
+use sstruct::integrate::exchange::{continuous_state_count, event_indicator_count, exchanged};
 use sstruct::model::chain::Chain;
 use sstruct::variables::Var;
 use sstruct::variables3::{vr_of, Z_VR};
@@ -137,6 +137,12 @@ fn state_vrs() -> Vec<u32> {
         Var::WExt,
         Var::YH,
         Var::VHNow,
+        Var::YR,
+        Var::VRNow,
+        Var::WDrive,
+        Var::VCmd,
+        Var::TSinceDetect,
+        Var::TClock,
     ]
     .map(vr_of)
     .to_vec()
@@ -152,9 +158,9 @@ fn the_derivative_is_the_co_simulation_cores_bit_for_bit_for_the_default_and_a_c
         let f = Inst::new(true, n);
         let mut count = 0usize;
         f.ok(unsafe { fmi3GetNumberOfContinuousStates(f.c, &mut count) });
-        assert_eq!(count, 2 * (n + 1) + 6);
+        assert_eq!(count, 2 * (n + 1) + 12);
         f.ok(unsafe { fmi3GetNumberOfEventIndicators(f.c, &mut count) });
-        assert_eq!(count, n + 2);
+        assert_eq!(count, n + 4);
         f.handle_event();
         let p = Params {
             impactor: true,
@@ -162,11 +168,11 @@ fn the_derivative_is_the_co_simulation_cores_bit_for_bit_for_the_default_and_a_c
         };
         let mut sim = Simulation::new(p.clone(), Loads::default(), 0.0).unwrap();
         let m = continuous_state_count(n);
-        assert_eq!(bits(&f.states()), bits(&sim.state()[..m]));
+        assert_eq!(bits(&f.states()), bits(&exchanged(n, sim.state())));
         let chain = Chain::new(&p).unwrap();
         for t in [0.1, 0.23, 0.26, 0.3] {
             sim.advance_to(t).unwrap();
-            let x = sim.state()[..m].to_vec();
+            let x = exchanged(n, sim.state());
             unsafe {
                 f.ok(fmi3SetTime(f.c, t));
                 f.ok(fmi3SetContinuousStates(f.c, x.as_ptr(), m));
@@ -175,13 +181,17 @@ fn the_derivative_is_the_co_simulation_cores_bit_for_bit_for_the_default_and_a_c
             f.handle_event();
             let mut want = vec![0.0; sim.state().len()];
             chain.derivative(sim.state(), Loads::default(), &mut want);
-            assert_eq!(bits(&f.derivatives()), bits(&want[..m]), "N = {n}, t = {t}");
+            assert_eq!(
+                bits(&f.derivatives()),
+                bits(&exchanged(n, &want)),
+                "N = {n}, t = {t}"
+            );
             // the event indicators, by function and as the variable z
             let mut z = vec![f64::NAN; event_indicator_count(n)];
             f.ok(unsafe { fmi3GetEventIndicators(f.c, z.as_mut_ptr(), z.len()) });
             assert!(z.iter().all(|&z| z >= 0.0), "{z:?}");
-            let mut zv = vec![f64::NAN; n + 2];
-            f.ok(unsafe { fmi3GetFloat64(f.c, &Z_VR, 1, zv.as_mut_ptr(), n + 2) });
+            let mut zv = vec![f64::NAN; n + 4];
+            f.ok(unsafe { fmi3GetFloat64(f.c, &Z_VR, 1, zv.as_mut_ptr(), n + 4) });
             assert_eq!(bits(&z), bits(&zv));
         }
     }

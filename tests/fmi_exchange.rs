@@ -9,7 +9,7 @@ mod fmi_support;
 use fmi_support::*;
 use sstruct::fmi2::functions::*;
 use sstruct::fmi2::types::*;
-use sstruct::integrate::exchange::{continuous_state_count, event_indicator_count};
+use sstruct::integrate::exchange::{continuous_state_count, event_indicator_count, exchanged};
 use sstruct::model::chain::Chain;
 use sstruct::{Loads, Params, Simulation};
 
@@ -83,13 +83,13 @@ fn the_derivative_is_the_one_the_co_simulation_core_integrates_bit_for_bit() {
     // the same initial state as the core's
     let mut sim = Simulation::new(p.clone(), Loads::default(), 0.0).unwrap();
     let m = continuous_state_count(6);
-    assert_eq!(bits(&states(&f)), bits(&sim.state()[..m]));
+    assert_eq!(bits(&states(&f)), bits(&exchanged(6, sim.state())));
     // at states of the core along the rig's run (cable slack, then taut), in the mode the laws
     // give there (an event switches it), the derivative is Chain::derivative's, every bit
     let chain = Chain::new(&p).unwrap();
     for t in [0.1, 0.23, 0.26, 0.3] {
         sim.advance_to(t).unwrap();
-        let x = sim.state()[..m].to_vec();
+        let x = exchanged(6, sim.state());
         unsafe {
             assert_eq!(fmi2SetTime(f.c, t), fmi2OK);
             assert_eq!(fmi2SetContinuousStates(f.c, x.as_ptr(), m), fmi2OK);
@@ -99,7 +99,7 @@ fn the_derivative_is_the_one_the_co_simulation_core_integrates_bit_for_bit() {
         let dx = derivatives_at(&f, t, &x);
         let mut want = vec![0.0; sim.state().len()];
         chain.derivative(sim.state(), Loads::default(), &mut want);
-        assert_eq!(bits(&dx), bits(&want[..m]), "t = {t}");
+        assert_eq!(bits(&dx), bits(&exchanged(6, &want)), "t = {t}");
         // the outputs are those of the state as set
         assert_eq!(f.real("y_tip").to_bits(), x[6].to_bits());
     }
@@ -297,7 +297,7 @@ fn the_directional_derivative_matches_central_differences_of_get_derivatives() {
     let mut sim = Simulation::new(p, Loads::default(), 0.0).unwrap();
     sim.advance_to(0.26).unwrap();
     let m = continuous_state_count(6);
-    let x = sim.state()[..m].to_vec();
+    let x = exchanged(6, sim.state());
     unsafe {
         fmi2SetContinuousStates(f.c, x.as_ptr(), m);
         assert_eq!(fmi2EnterEventMode(f.c), fmi2OK);

@@ -13,7 +13,7 @@
 //! call, besides those of the CS fuzzer (no panic, no `fmi2Fatal`, a valid status, a call the
 //! state does not allow refused with `fmi2Error` and a logged reason, the Error state sticky,
 //! every value read finite):
-//! - `fmi2SetContinuousStates` with the right `nx = 2 (N + 1) + 6` and finite values is taken
+//! - `fmi2SetContinuousStates` with the right `nx = 2 (N + 1) + 12` and finite values is taken
 //!   and reads back bit for bit; a NaN or infinite value gives `fmi2Discard` and leaves the
 //!   states unchanged; a wrong `nx` or a NULL array is an `fmi2Error`; likewise for the
 //!   getters of states, derivatives, nominals and the `N + 2` event indicators;

@@ -46,6 +46,14 @@ fn gather(n: usize, x: &[f64], out: &mut [f64]) {
     out[a..continuous_state_count(n)].copy_from_slice(&x[b..]);
 }
 
+/// The continuous states of the state vector `x` of a beam of `n` links (the state vector
+/// without the maxima), as `fmi2GetContinuousStates` gives them.
+pub fn exchanged(n: usize, x: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; continuous_state_count(n)];
+    gather(n, x, &mut out);
+    out
+}
+
 /// Writes the continuous states `xs` into the state vector `x`, the maxima untouched.
 fn scatter(n: usize, xs: &[f64], x: &mut [f64]) {
     let (a, b) = (maxima_start(n), maxima_start(n) + MAXIMA);

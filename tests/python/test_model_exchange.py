@@ -150,7 +150,7 @@ def test_the_fmi3_fmu_offers_model_exchange_beside_co_simulation(fmu3_path):
     assert md.modelExchange.modelIdentifier == "sstruct"
     assert md.coSimulation.modelIdentifier == "sstruct"
     assert md.modelExchange.providesAdjointDerivatives  # FMPy reads no FMI 3.0 directional flag
-    assert md.numberOfContinuousStates == 2 * 7 + 6
+    assert md.numberOfContinuousStates == 2 * 7 + 12
     assert md.numberOfEventIndicators == 6 + 2
     states = [d.variable.derivative.name for d in md.derivatives]
     assert states == ["p", "v", "y_m", "v_m", "E_diss", "W_ext", "y_H", "v_H_now"]
