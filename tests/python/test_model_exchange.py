@@ -84,10 +84,11 @@ def test_the_fmu_offers_model_exchange_beside_co_simulation(fmu_path):
     md = read_model_description(str(fmu_path), validate=True)
     assert md.modelExchange.modelIdentifier == "sstruct"
     assert md.coSimulation.modelIdentifier == "sstruct"
-    assert md.numberOfEventIndicators == 6 + 2
+    assert md.numberOfEventIndicators == 6 + 4
     states = [d.variable.derivative.name for d in md.derivatives]
     nodes = [f"p[{k}]" for k in range(7)] + [f"v[{k}]" for k in range(7)]
-    assert states == nodes + ["y_m", "v_m", "E_diss", "W_ext", "y_H", "v_H_now"]
+    assert states == nodes + ["y_m", "v_m", "E_diss", "W_ext", "y_H", "v_H_now",
+                              "y_R", "v_R_now", "W_drive", "v_cmd", "t_since_detect", "t_clock"]
     assert md.modelExchange.providesDirectionalDerivative
 
 
@@ -151,9 +152,10 @@ def test_the_fmi3_fmu_offers_model_exchange_beside_co_simulation(fmu3_path):
     assert md.coSimulation.modelIdentifier == "sstruct"
     assert md.modelExchange.providesAdjointDerivatives  # FMPy reads no FMI 3.0 directional flag
     assert md.numberOfContinuousStates == 2 * 7 + 12
-    assert md.numberOfEventIndicators == 6 + 2
+    assert md.numberOfEventIndicators == 6 + 4
     states = [d.variable.derivative.name for d in md.derivatives]
-    assert states == ["p", "v", "y_m", "v_m", "E_diss", "W_ext", "y_H", "v_H_now"]
+    assert states == ["p", "v", "y_m", "v_m", "E_diss", "W_ext", "y_H", "v_H_now",
+                      "y_R", "v_R_now", "W_drive", "v_cmd", "t_since_detect", "t_clock"]
     assert [e.variable.name for e in md.eventIndicators] == ["z"]
 
 
