@@ -180,7 +180,7 @@ fn a_stiff_servo_gives_the_peak_of_a_fixed_clamp_at_the_same_relative_speed() {
     run(&mut b, t_end, 1e-3);
     let (fa, fb) = (a.outputs().f_c_max, b.outputs().f_c_max);
     println!(
-        "frame change: fixed clamp {fa:.4} N, moving robot {fb:.4} N, {:.4} %",
+        "frame change: fixed clamp {fa:.6} N, moving robot {fb:.6} N, {:.2e} %",
         100.0 * (fb / fa - 1.0)
     );
     assert!(fa > 5.0, "the contact must load the link: {fa} N");
