@@ -145,11 +145,13 @@ fn clamped_with_force_detection_the_peak_is_the_stopping_distance_times_k_h() {
 
 /// Invariant 3: a stiff servo (omega_R = 1e5) without detection carries the clamp at v_R as a
 /// fixed clamp would stand still: the frame change. The same peak as the body approaching the
-/// fixed clamp at the same relative speed, within 0.5 % (the servo's velocity error,
-/// `F/(m_R omega_R)` ≈ 1e-4 of v here, and the robot's recoil over the impulse).
+/// fixed clamp at the same relative speed, within 0.5 %: the servo gives under the link's
+/// reaction by `F_base/(m_R omega_R)` (1e-5 of v at the rigid link's 100 N), which integrates
+/// over the contact into a recoil of `impulse/(m_R omega_R)` ≈ 1e-7 m, 2e-4 of the hand's
+/// compression. The S-structure (its yield keeps F_base at a few newtons) and the rigid link.
 #[test]
 fn a_stiff_servo_gives_the_peak_of_a_fixed_clamp_at_the_same_relative_speed() {
-    let hand = Params {
+    let s_structure = Params {
         contact: true,
         m_h: HAND.0,
         k_h: HAND.1,
@@ -159,32 +161,44 @@ fn a_stiff_servo_gives_the_peak_of_a_fixed_clamp_at_the_same_relative_speed() {
         locate_events: true,
         ..Params::defaults(6)
     };
-    let v = 0.8;
-    let fixed = Params {
-        v_h: v,
-        ..hand.clone()
+    let rigid = Params {
+        robot: false,
+        g: 9.81,
+        ..rigid_with_robot(HAND)
     };
-    let mut moving = Params {
-        v_h: 0.0,
-        robot: true,
-        omega_r: 1e5,
-        f_r_max: 1e9,
-        v_r: v,
-        ..hand
-    };
-    stable(&mut moving);
-    let t_end = 0.06;
-    let mut a = Simulation::new(fixed, Loads::default(), 0.0).unwrap();
-    let mut b = Simulation::new(moving, Loads::default(), 0.0).unwrap();
-    run(&mut a, t_end, 1e-3);
-    run(&mut b, t_end, 1e-3);
-    let (fa, fb) = (a.outputs().f_c_max, b.outputs().f_c_max);
-    println!(
-        "frame change: fixed clamp {fa:.6} N, moving robot {fb:.6} N, {:.2e} %",
-        100.0 * (fb / fa - 1.0)
-    );
-    assert!(fa > 5.0, "the contact must load the link: {fa} N");
-    assert!((fb / fa - 1.0).abs() <= 0.005, "{fb} vs {fa}");
+    for (link, hand, v) in [("S-structure", s_structure, 0.8), ("rigid", rigid, 0.5)] {
+        let fixed = Params {
+            v_h: v,
+            locate_events: true,
+            ..hand.clone()
+        };
+        let mut moving = Params {
+            v_h: 0.0,
+            robot: true,
+            omega_r: 1e5,
+            f_r_max: 1e9,
+            v_r: v,
+            locate_events: true,
+            ..hand
+        };
+        stable(&mut moving);
+        let fixed = Params {
+            h_int: moving.h_int,
+            ..fixed
+        };
+        let t_end = 0.03;
+        let mut a = Simulation::new(fixed, Loads::default(), 0.0).unwrap();
+        let mut b = Simulation::new(moving, Loads::default(), 0.0).unwrap();
+        run(&mut a, t_end, 1e-3);
+        run(&mut b, t_end, 1e-3);
+        let (fa, fb) = (a.outputs().f_c_max, b.outputs().f_c_max);
+        println!(
+            "frame change, {link}: fixed clamp {fa:.6} N, moving robot {fb:.6} N, {:.2e} %",
+            100.0 * (fb / fa - 1.0)
+        );
+        assert!(fa > 5.0, "the contact must load the link: {fa} N");
+        assert!((fb / fa - 1.0).abs() <= 0.005, "{link}: {fb} vs {fa}");
+    }
 }
 
 /// Invariant 4a: the energy balance with the robot on closes at the level tests/model_energy.rs
