@@ -19,8 +19,8 @@
  * What it reads from modelDescription.xml: the GUID, the modelIdentifier (of <ModelExchange>,
  * or of <CoSimulation> where the description declares no Model Exchange: the binary is the
  * same), the value references of `impactor` and `y_tip`, and the number of links N as the
- * start value of the variable `N`. From N: nx = 2 (N + 1) + 6 continuous states (p_0..p_N,
- * v_0..v_N, y_m, v_m, E_diss, W_ext, y_H, v_H) and nz = N + 2 event indicators. The states are
+ * start value of the variable `N`. From N: nx = 2 (N + 1) + 12 continuous states (p_0..p_N,
+ * v_0..v_N, y_m, v_m, E_diss, W_ext, y_H, v_H, the robot's six) and nz = N + 4 event indicators. The states are
  * not declared in the description's <Derivatives> yet, so these counts are the FMU's
  * documented ones; fmi2GetInteger(N) in Initialization Mode must agree with the XML.
  *
@@ -222,8 +222,8 @@ int main(int argc, char **argv)
     }
     Model m = {0};
     m.n = (size_t)n;
-    m.nx = 2 * (m.n + 1) + 6;
-    m.nz = m.n + 2;
+    m.nx = 2 * (m.n + 1) + 12;
+    m.nz = m.n + 4;
     printf("guid %s\n", guid);
     printf("N %ld\n", n);
     printf("nx %u\n", (unsigned)m.nx);
