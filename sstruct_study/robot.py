@@ -140,6 +140,8 @@ class RobotCase:
     stopped: bool
     settled: bool
     trace: dict = field(default_factory=dict)
+    #: why the FMU refused a step ("" when it did not)
+    failed: str = ""
 
     @property
     def valid(self) -> bool:
@@ -174,6 +176,9 @@ def run(fmu, design: RobotDesign, region: BodyRegion, v: float, clamped: bool, r
     vrs = [fm.vr(n) for n in names]
     bools = [fm.vr("stopped"), fm.vr("detected")]
     trace = {"time": [0.0], "F_c": [0.0], "d_R": [0.0]}
+    from fmpy.fmi1 import FMICallException
+
+    failed = ""
     slave.instantiate(callbacks=callbacks, loggingOn=False)
     try:
         slave.setupExperiment(startTime=0.0)
@@ -182,10 +187,17 @@ def run(fmu, design: RobotDesign, region: BodyRegion, v: float, clamped: bool, r
         slave.exitInitializationMode()
         t, k, window = 0.0, 0, round(SETTLE / H_COMM)
         stopped = detected = False
+        t_det = math.nan
         while t < HORIZON:
             k += 1
             t_next = k * H_COMM
-            slave.doStep(t, t_next - t)
+            try:
+                slave.doStep(t, t_next - t)
+            except FMICallException:
+                # the FMU refused the step (diverged, left the model's angle range): not
+                # permissible, for the reason it logged
+                failed = messages[-1][1] if messages else f"step refused at t = {t:.6g} s"
+                break
             t = t_next
             f_c, d_r, t_det = slave.getReal(vrs)
             stopped, detected = (bool(b) for b in slave.getBoolean(bools))
@@ -203,7 +215,10 @@ def run(fmu, design: RobotDesign, region: BodyRegion, v: float, clamped: bool, r
             left = max(trace["F_c"]) > 0.0 and not any(trace["F_c"][-2 * window:])
             if not clamped and left and (stopped or not detected or robot.omega_R == 0.0):
                 break
-        f_max, theta_max, f_end = slave.getReal([fm.vr("F_c_max"), fm.vr("theta_max"), fm.vr("F_c_end")])
+        try:
+            f_max, theta_max, f_end = slave.getReal([fm.vr("F_c_max"), fm.vr("theta_max"), fm.vr("F_c_end")])
+        except FMICallException:
+            f_max = theta_max = f_end = math.nan
     finally:
         release(slave)
     tr = {key: np.array(val) for key, val in trace.items()}
@@ -211,7 +226,7 @@ def run(fmu, design: RobotDesign, region: BodyRegion, v: float, clamped: bool, r
     settled = stopped and float(np.max(tail) - np.min(tail)) <= max(0.01 * abs(float(tr["F_c"][-1])), 0.5)
     t_det = t_det if detected else math.nan
     d_at = float(np.interp(t_det, tr["time"], tr["d_R"])) if detected else math.nan
-    return RobotCase(v, f_max, f_end, t_det, float(tr["d_R"][-1]) - d_at, theta_max, stopped, settled, tr)
+    return RobotCase(v, f_max, f_end, t_det, float(tr["d_R"][-1]) - d_at, theta_max, stopped, settled, tr, failed)
 
 
 _BLOBS: dict = {}
@@ -227,6 +242,8 @@ def _blob(path: str):
 
 def passes(c: RobotCase, clamped: bool, f_t: float, f_qs: float) -> tuple[bool, str]:
     """Whether a case is permissible, and what limits it when not."""
+    if c.failed:
+        return False, "failed"
     if not c.valid:
         return False, "small-angle bound"
     if c.F_peak > f_t:
