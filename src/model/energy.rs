@@ -25,6 +25,11 @@ pub struct Energies {
     pub dissipated: f64,
     /// Work done on the beam so far by the inputs `T_r`, `M_r`.
     pub external_work: f64,
+    /// Work done so far by the robot's drive, `W_drive` (issue 18; 0 without the robot).
+    pub drive_work: f64,
+    /// Energy the robot's brakes took when it stopped, its kinetic energy then (0 before and
+    /// without the robot).
+    pub brake: f64,
 }
 
 impl Energies {
@@ -37,8 +42,11 @@ impl Energies {
     pub fn contact(&self) -> f64 {
         self.contact_spring + self.contact_kinetic
     }
-    /// The conserved balance `E_kin + E_pot + E_diss − W_ext` (J).
+    /// The conserved balance `E_kin + E_pot + E_diss − W_ext` (J), with the robot on also
+    /// `+ E_brake − W_drive`.
     pub fn balance(&self) -> f64 {
-        self.kinetic + self.potential() + self.dissipated - self.external_work
+        self.kinetic + self.potential() + self.dissipated + self.brake
+            - self.external_work
+            - self.drive_work
     }
 }
