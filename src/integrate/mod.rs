@@ -196,14 +196,17 @@ impl Simulation {
         let lay = chain.layout();
         let p = if params.init_static {
             statics::equilibrium(&chain, loads, None)?.p
+        } else if chain.is_exact() {
+            crate::model::exact::coordinates_from_q(&params.q_start)
         } else {
             crate::model::dense::nodes_from_q(&params.q_start, params.l)
         };
         let mut x = vec![0.0; lay.dim()];
         x[..=n].copy_from_slice(&p);
-        x[lay.y_m()] = p[n] - params.l_d + params.drop_height;
+        let y_tip = chain.tip(&x).0;
+        x[lay.y_m()] = y_tip - params.l_d + params.drop_height;
         // the body region starts d_H above the tip, approaching at v_H (at rest when off)
-        x[lay.y_h()] = p[n] + params.d_h;
+        x[lay.y_h()] = y_tip + params.d_h;
         x[lay.v_h()] = if params.contact { -params.v_h } else { 0.0 };
         maxima::update(&chain, &mut x);
         let dim = lay.dim();
@@ -422,6 +425,23 @@ impl Simulation {
         let n = self.params.n;
         let l = self.params.l;
         let p = &self.x[..=n];
+        if self.chain.is_exact() {
+            // the exact chain: only a fold-back is refused, a link beyond the vertical at any
+            // substep (the running maximum of |theta_k| follows every substep)
+            let theta_max = self.x[self.chain.layout().theta_max()];
+            if !(theta_max < crate::model::exact::FOLD_BACK) {
+                let k = (1..=n)
+                    .max_by(|&a, &b| p[a].abs().total_cmp(&p[b].abs()))
+                    .unwrap_or(1);
+                return Some(format!(
+                    "the chain folded back: |theta| reached {theta_max:.4} rad, beyond pi/2 \
+                     (link {k} now at {:.4} rad); kinematics = exact refuses a link beyond the \
+                     vertical",
+                    p[k]
+                ));
+            }
+            return None;
+        }
         let mut theta_prev = 0.0;
         for k in 1..=n {
             let theta = (p[k] - p[k - 1]) / l;

@@ -25,8 +25,9 @@
 //! the integrators use ([`super::rhs`]).
 
 use super::cable::{Cable, CableRegime};
+use super::exact;
 use super::joint::{JointLaw, Joints};
-use super::params::{ParamError, Params};
+use super::params::{Kinematics, ParamError, Params};
 use super::tridiag::MassSolver;
 
 pub use super::cable::Impactor;
@@ -64,6 +65,9 @@ pub struct Chain {
     contact: Option<Contact>,
     /// The joints' end stops.
     stops: EndStops,
+    /// The kinematics (issue 17): the paper's small-angle chain, or the exact one
+    /// ([`super::exact`]), whose state slots `x[0..=N]` hold `(y_l, theta_1 … theta_N)`.
+    kinematics: Kinematics,
 }
 
 impl Chain {
@@ -121,12 +125,70 @@ impl Chain {
                 k_h: p.k_h,
             }),
             stops: EndStops::new(&p.alpha_stop, p.k_stop),
+            kinematics: p.kinematics,
         })
     }
 
     /// Number of links `N`.
     pub fn links(&self) -> usize {
         self.n
+    }
+
+    /// The kinematics in use.
+    pub fn kinematics(&self) -> Kinematics {
+        self.kinematics
+    }
+
+    /// Whether the chain is the exact one ([`super::exact`]).
+    #[inline(always)]
+    pub fn is_exact(&self) -> bool {
+        self.kinematics == Kinematics::Exact
+    }
+
+    /// The tip's height and vertical velocity `(y_tip, v_tip)` (m, m/s) at state `x`: the last
+    /// node's in the small-angle chain, `y_l + l Σ sin theta_k` and its rate in the exact one.
+    #[inline(always)]
+    pub fn tip(&self, x: &[f64]) -> (f64, f64) {
+        let (n, v) = (self.n, self.layout().v());
+        if self.is_exact() {
+            let (q, w) = (&x[..=n], &x[v..=v + n]);
+            (
+                exact::tip_height(self.l, q),
+                exact::tip_velocity(self.l, q, w),
+            )
+        } else {
+            (x[n], x[v + n])
+        }
+    }
+
+    /// The tip's vertical acceleration (m/s²) at state `x` whose time derivative is `dx`.
+    pub fn tip_acceleration(&self, x: &[f64], dx: &[f64]) -> f64 {
+        let (n, v) = (self.n, self.layout().v());
+        if self.is_exact() {
+            exact::tip_acceleration(self.l, &x[..=n], &x[v..=v + n], &dx[v..=v + n])
+        } else {
+            dx[v + n]
+        }
+    }
+
+    /// The first link's angle `theta_1` (rad) at state `x`.
+    #[inline]
+    pub fn theta_1(&self, x: &[f64]) -> f64 {
+        if self.is_exact() {
+            x[1]
+        } else {
+            (x[1] - x[0]) * self.inv_l
+        }
+    }
+
+    /// The joints' laws, for the exact chain's kernel.
+    pub(crate) fn joints(&self) -> &Joints {
+        &self.joints
+    }
+
+    /// Link inertia `J` about its barycentre (kg m²).
+    pub fn j(&self) -> f64 {
+        self.j
     }
 
     /// Layout of the state vector.
@@ -171,10 +233,15 @@ impl Chain {
         self.stops.stiffness(i, alpha)
     }
 
-    /// Joint angle `alpha_i` (rad) of joint `i` (0-based) at node heights `p` (Eq. 7).
+    /// Joint angle `alpha_i` (rad) of joint `i` (0-based) at node heights `p` (Eq. 7), or at
+    /// the exact chain's angles, `theta_{i+2} − theta_{i+1}` (a rate for rates).
     #[inline(always)]
     fn alpha(&self, p: &[f64], i: usize) -> f64 {
-        (p[i + 2] - 2.0 * p[i + 1] + p[i]) * self.inv_l
+        if self.is_exact() {
+            p[i + 2] - p[i + 1]
+        } else {
+            (p[i + 2] - 2.0 * p[i + 1] + p[i]) * self.inv_l
+        }
     }
 
     /// The model's switching functions, in order: the contact spring (if `contact` is on), then
@@ -190,9 +257,8 @@ impl Chain {
     /// Value of switching function `s` at state `x` (see [`Switch`]): `y_tip − y_H` (m) for
     /// the contact, `|alpha_i| − alpha_stop_i` (rad) for a stop.
     pub fn switching_value(&self, s: Switch, x: &[f64]) -> f64 {
-        let n = self.n;
         match s {
-            Switch::Contact => x[n] - x[self.layout().y_h()],
+            Switch::Contact => self.tip(x).0 - x[self.layout().y_h()],
             Switch::Stop(i) => self.stops.switching_value(i, self.alpha(x, i)),
         }
     }
@@ -378,14 +444,13 @@ impl Chain {
     /// `(F_base, M_base)` (N, N m; see [`Ground::reaction`]). At rest: `N m g + T_r` and the
     /// bending moment at the clamp.
     pub fn base_reaction(&self, x: &[f64], loads: Loads) -> (f64, f64) {
-        let theta_1 = (x[1] - x[0]) * self.inv_l;
-        self.ground.reaction(x[0], theta_1, loads)
+        self.ground.reaction(x[0], self.theta_1(x), loads)
     }
 
     /// Contact force `F_c` (N, ≥ 0) at state `x`; 0 without the body region.
     pub fn contact_force(&self, x: &[f64]) -> f64 {
         match &self.contact {
-            Some(c) => c.force(x[self.n], x[self.layout().y_h()]),
+            Some(c) => c.force(self.tip(x).0, x[self.layout().y_h()]),
             None => 0.0,
         }
     }
@@ -456,7 +521,7 @@ impl Chain {
             None => CableRegime::Slack,
         };
         regimes.contact = match &self.contact {
-            Some(c) => c.regime(x[n], x[lay.y_h()]),
+            Some(c) => c.regime(self.tip(x).0, x[lay.y_h()]),
             None => false,
         };
         if self.stops.any() {
@@ -485,10 +550,11 @@ impl Chain {
             }
         };
         let (n, lay) = (self.n, self.layout());
+        let (y_tip, v_tip) = self.tip(x);
         if let Some(imp) = &self.impactor {
-            let e = x[n] - x[lay.y_m()] - imp.l_d;
-            let e_dot = x[lay.v() + n] - x[lay.v_m()];
-            let e_ddot = dx[lay.v() + n] - dx[lay.v_m()];
+            let e = y_tip - x[lay.y_m()] - imp.l_d;
+            let e_dot = v_tip - x[lay.v_m()];
+            let e_ddot = self.tip_acceleration(x, dx) - dx[lay.v_m()];
             let pull = imp.k_d * e + imp.c_d * e_dot;
             let pull_dot = imp.k_d * e_dot + imp.c_d * e_ddot;
             regimes.cable = if !side(e, e_dot) {
@@ -500,8 +566,8 @@ impl Chain {
             };
         }
         if self.contact.is_some() {
-            let delta = x[n] - x[lay.y_h()];
-            let delta_dot = x[lay.v() + n] - x[lay.v_h()];
+            let delta = y_tip - x[lay.y_h()];
+            let delta_dot = v_tip - x[lay.v_h()];
             regimes.contact = side(delta, delta_dot);
         }
         if self.stops.any() {
@@ -540,14 +606,15 @@ impl Chain {
     pub fn guards(&self, x: &[f64], regimes: &Regimes, g: &mut [f64]) {
         let (n, lay) = (self.n, self.layout());
         let mut at = 0;
+        let (y_tip, v_tip) = self.tip(x);
         if let Some(imp) = &self.impactor {
-            let e = x[n] - x[lay.y_m()] - imp.l_d;
-            let e_dot = x[lay.v() + n] - x[lay.v_m()];
+            let e = y_tip - x[lay.y_m()] - imp.l_d;
+            let e_dot = v_tip - x[lay.v_m()];
             g[..2].copy_from_slice(&imp.guards(regimes.cable, e, e_dot));
             at = 2;
         }
         if let Some(c) = &self.contact {
-            g[at] = c.guard(regimes.contact, x[n], x[lay.y_h()]);
+            g[at] = c.guard(regimes.contact, y_tip, x[lay.y_h()]);
             at += 1;
         }
         if self.stops.any() {
@@ -571,13 +638,14 @@ impl Chain {
     pub fn event_indicators(&self, x: &[f64], regimes: &Regimes, z: &mut [f64]) {
         let (n, lay) = (self.n, self.layout());
         z[..n + 2].iter_mut().for_each(|v| *v = 1.0);
+        let (y_tip, v_tip) = self.tip(x);
         if let Some(imp) = &self.impactor {
-            let e = x[n] - x[lay.y_m()] - imp.l_d;
-            let e_dot = x[lay.v() + n] - x[lay.v_m()];
+            let e = y_tip - x[lay.y_m()] - imp.l_d;
+            let e_dot = v_tip - x[lay.v_m()];
             z[..2].copy_from_slice(&imp.guards(regimes.cable, e, e_dot));
         }
         if let Some(c) = &self.contact {
-            z[2] = c.guard(regimes.contact, x[n], x[lay.y_h()]);
+            z[2] = c.guard(regimes.contact, y_tip, x[lay.y_h()]);
         }
         if self.stops.any() {
             for i in 0..n - 1 {
@@ -597,6 +665,9 @@ impl Chain {
         dx: &mut [f64],
     ) {
         const { assert!(N <= SMALL_N_MAX, "a compiled copy only for small N") };
+        if self.is_exact() {
+            return exact::derivative(self, x, loads, regimes, dx);
+        }
         let n = if N == 0 { self.n } else { N };
         let lay = Layout { n };
         let (pv, ext) = x.split_at(lay.y_m());
@@ -664,7 +735,10 @@ impl Chain {
     pub fn cable(&self, x: &[f64]) -> Cable {
         let lay = self.layout();
         match &self.impactor {
-            Some(imp) => imp.cable(x[self.n], x[lay.v() + self.n], x[lay.y_m()], x[lay.v_m()]),
+            Some(imp) => {
+                let (y_tip, v_tip) = self.tip(x);
+                imp.cable(y_tip, v_tip, x[lay.y_m()], x[lay.v_m()])
+            }
             None => Cable::default(),
         }
     }
@@ -677,6 +751,9 @@ impl Chain {
     /// Energies at state `x` with the ground springs anchored at the base of `loads` (J): each
     /// law's own potential, summed.
     pub fn energies_at(&self, x: &[f64], loads: Loads) -> Energies {
+        if self.is_exact() {
+            return exact::energies_at(self, x, loads);
+        }
         let lay = self.layout();
         let n = self.n;
         let (p, v) = (&x[..=n], &x[lay.v()..lay.v() + n + 1]);

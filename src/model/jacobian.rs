@@ -24,6 +24,9 @@ pub fn directional_derivative(
     du: Loads,
     out: &mut [f64],
 ) {
+    if chain.is_exact() {
+        return super::exact::directional_derivative(chain, x, loads, regimes, dx, du, out);
+    }
     let n = chain.links();
     let lay = Layout { n };
     let inv_l = chain.inv_l();
@@ -126,6 +129,9 @@ pub fn adjoint_derivative(
     w: &[f64],
     dx: &mut [f64],
 ) -> Loads {
+    if chain.is_exact() {
+        return super::exact::adjoint_derivative(chain, x, loads, regimes, w, dx);
+    }
     let n = chain.links();
     let lay = Layout { n };
     let inv_l = chain.inv_l();

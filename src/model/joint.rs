@@ -151,6 +151,23 @@ impl Joints {
         }
     }
 
+    /// Eq. 1 for the `count ≤ L` joints `i … i + count − 1` (0-based) at angles `alpha` (rad)
+    /// given directly — the exact chain's `theta_{i+2} − theta_{i+1}` ([`super::exact`]):
+    /// `M_{i+j}(alpha[j])` (N m) in lane `j`, the arctangents in SIMD lanes as in [`Joints::laws`].
+    #[inline(always)]
+    pub fn torques<const L: usize>(&self, i: usize, count: usize, alpha: &[f64; L]) -> [f64; L] {
+        let mut u = [0.0; L];
+        for j in 0..count {
+            u[j] = self.f[i + j] * alpha[j];
+        }
+        let t = atan_lanes(u);
+        let mut out = [0.0; L];
+        for j in 0..count {
+            out[j] = self.atan_gain[i + j] * t[j] + self.k[i + j] * alpha[j];
+        }
+        out
+    }
+
     /// [`Joints::laws`] for the last joints `i … N − 1` (1-based, fewer than `L` of them) of a
     /// beam of `n = N` links, in `L` lanes of which the first `N − i` are used.
     #[inline(always)]

@@ -1,6 +1,8 @@
 //! The inputs and the clamp: the tip loads `T_r`, `M_r` (Eq. 4, 12) and the two ground springs
 //! of Eq. 15, whose anchor moves with the robot that carries the link (`y_base`, `theta_base`).
 
+use super::scalar::Scalar;
+
 /// The inputs, held constant over a communication step: the external loads at the tip (paper's
 /// signs, Eq. 4) and the position of the robot that carries the clamp.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -94,6 +96,24 @@ impl Ground {
         (
             -self.k_gnd_l * (y_l - loads.y_base),
             -self.k_gnd_r * (theta_1 - loads.theta_base),
+        )
+    }
+
+    /// The springs' pull on the exact chain's coordinates ([`super::exact`]): `(F_s, tau_1)`,
+    /// `F_s = −k_gnd_l (y_l − y_anchor)` on the clamp node (N, +y up) and
+    /// `tau_1 = −k_gnd_r (theta_1 − theta_anchor)` on the first link (N m, counter-clockwise),
+    /// about the anchor `(y_anchor, theta_anchor)` (`y_base`, `theta_base` of [`Loads`]).
+    #[inline(always)]
+    pub fn clamp_forces<S: Scalar>(
+        &self,
+        y_l: S,
+        theta_1: S,
+        y_anchor: S,
+        theta_anchor: S,
+    ) -> (S, S) {
+        (
+            S::c(-self.k_gnd_l) * (y_l - y_anchor),
+            S::c(-self.k_gnd_r) * (theta_1 - theta_anchor),
         )
     }
 

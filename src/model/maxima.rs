@@ -12,6 +12,9 @@ use super::layout::Layout;
 /// the scaled values exactly).
 #[inline]
 pub fn update(chain: &Chain, x: &mut [f64]) {
+    if chain.is_exact() {
+        return super::exact::update_maxima(chain, x);
+    }
     // a copy compiled for each small N, as in Chain::derivative
     match chain.links() {
         2 => update_n(chain, 2, x),
@@ -30,6 +33,9 @@ pub fn update(chain: &Chain, x: &mut [f64]) {
 #[inline(always)]
 pub(crate) fn update_for<const N: usize>(chain: &Chain, x: &mut [f64]) {
     debug_assert!(N == 0 || N == chain.links());
+    if chain.is_exact() {
+        return super::exact::update_maxima(chain, x);
+    }
     update_n(chain, if N == 0 { chain.links() } else { N }, x)
 }
 

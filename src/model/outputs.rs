@@ -4,6 +4,7 @@
 use super::chain::Chain;
 use super::energy::Energies;
 use super::loads::Loads;
+use super::params::Kinematics;
 
 /// Largest link angle `|theta_k|` (rad) up to which the model's small-angle kinematics are
 /// trusted (issue 11). The Fig. 8 error `eps_rel` (Section 3.2) there, measured
@@ -13,6 +14,29 @@ use super::loads::Loads;
 /// exceeds it is outside the model: flag it, never use it silently. The FMU exposes it as the
 /// constant `theta_valid`.
 pub const SMALL_ANGLE_VALIDITY: f64 = 0.4;
+
+/// The largest `|theta_k|` (rad) the model in use is trusted to: [`SMALL_ANGLE_VALIDITY`] for
+/// the paper's kinematics, the fold-back bound [`super::exact::FOLD_BACK`] (pi/2) for the exact
+/// ones. The FMU's `theta_valid`.
+pub fn theta_valid(kinematics: Kinematics) -> f64 {
+    match kinematics {
+        Kinematics::SmallAngle => SMALL_ANGLE_VALIDITY,
+        Kinematics::Exact => super::exact::FOLD_BACK,
+    }
+}
+
+/// The horizontal positions measured from the clamp (m) at state `x`: each link's barycentre
+/// `x_k` and the tip `x_tip` — exact in the exact chain, the straight beam's `(k − ½) l` and
+/// `N l` in the small-angle one (which has no horizontal motion).
+pub fn horizontal(chain: &Chain, x: &[f64]) -> (Vec<f64>, f64) {
+    let (n, l) = (chain.links(), chain.l());
+    if chain.is_exact() {
+        super::exact::horizontal(l, &x[..=n])
+    } else {
+        let xs = (1..=n).map(|k| (k as f64 - 0.5) * l).collect();
+        (xs, n as f64 * l)
+    }
+}
 
 /// All outputs at one instant. Angles in rad (counter-clockwise positive), heights in m (+y up),
 /// torques in N m, forces in N, energies in J. Per-link vectors have `N` entries (link 1 at the
@@ -80,9 +104,29 @@ impl Outputs {
         let lay = chain.layout();
         let l = chain.l();
         let (p, v) = (&x[..=n], &x[lay.v()..lay.v() + n + 1]);
-        let theta: Vec<f64> = (1..=n).map(|k| (p[k] - p[k - 1]) / l).collect();
+        let exact = chain.is_exact();
+        let theta: Vec<f64> = if exact {
+            // the exact chain's state holds the angles themselves (super::exact)
+            p[1..].to_vec()
+        } else {
+            (1..=n).map(|k| (p[k] - p[k - 1]) / l).collect()
+        };
         let alpha: Vec<f64> = (1..n).map(|i| theta[i] - theta[i - 1]).collect();
-        let y = (1..=n).map(|k| 0.5 * (p[k - 1] + p[k])).collect();
+        let y = if exact {
+            // the paper's heights (Eq. 6) at the exact chain's angles, so that eps_n compares
+            // the paper's kinematics with the exact ones
+            let mut at = p[0];
+            theta
+                .iter()
+                .map(|&t| {
+                    let y = at + 0.5 * l * t;
+                    at += l * t;
+                    y
+                })
+                .collect()
+        } else {
+            (1..=n).map(|k| 0.5 * (p[k - 1] + p[k])).collect()
+        };
         let m_joint = alpha
             .iter()
             .enumerate()
@@ -104,6 +148,7 @@ impl Outputs {
         chain.derivative(x, loads, &mut dx);
         let cable = chain.cable(x);
         let (f_base, m_base) = chain.base_reaction(x, loads);
+        let (y_tip, v_tip) = chain.tip(x);
         Outputs {
             f_base,
             m_base,
@@ -114,11 +159,11 @@ impl Outputs {
             theta_max: x[lay.theta_max()],
             alpha_max: x[lay.alpha_max()],
             y_l: p[0],
-            y_tip: p[n],
-            v_tip: v[n],
-            a_tip: dx[lay.v() + n],
+            y_tip,
+            v_tip,
+            a_tip: chain.tip_acceleration(x, &dx),
             theta_tip: t_n,
-            omega_tip: (v[n] - v[n - 1]) / l,
+            omega_tip: if exact { v[n] } else { (v[n] - v[n - 1]) / l },
             f_d: cable.f_d,
             cable_e: cable.e,
             y_m: x[lay.y_m()],

@@ -37,6 +37,54 @@ pub const HAND_K_H: f64 = 75_000.0;
 /// paper's `h_int = 1e-5 s` stays within the RK4 stability limit with a stop on every joint.
 pub const K_STOP_DEFAULT: f64 = 2_800.0;
 
+/// The kinematics of the chain (issue 17): the paper's linearised model or the exact planar one.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Kinematics {
+    /// The paper's small-angle model (Eq. 6, 12): node heights `p_k = p_{k−1} + l theta_k`, no
+    /// horizontal motion, a constant mass matrix; valid to `theta_valid` = 0.4 rad.
+    #[default]
+    SmallAngle,
+    /// A geometrically exact planar chain of rigid links ([`super::exact`]): node positions
+    /// with `cos theta_k`, `sin theta_k`, kinetic energy in both directions, exact gravity;
+    /// valid while no link folds back, `|theta_k| < pi/2`.
+    Exact,
+}
+
+impl Kinematics {
+    /// The FMU's names of the items, in the order of their values (1, 2 in FMI).
+    pub const NAMES: [&'static str; 2] = ["small_angle", "exact"];
+
+    /// The item's FMU name.
+    pub fn name(self) -> &'static str {
+        Kinematics::NAMES[self.index()]
+    }
+
+    /// The item's 0-based index (`small_angle` = 0, `exact` = 1).
+    pub fn index(self) -> usize {
+        match self {
+            Kinematics::SmallAngle => 0,
+            Kinematics::Exact => 1,
+        }
+    }
+
+    /// The item of 0-based index `i`, if any.
+    pub fn from_index(i: usize) -> Option<Kinematics> {
+        match i {
+            0 => Some(Kinematics::SmallAngle),
+            1 => Some(Kinematics::Exact),
+            _ => None,
+        }
+    }
+
+    /// The item named `name` (`small_angle` or `exact`), if any.
+    pub fn from_name(name: &str) -> Option<Kinematics> {
+        Kinematics::NAMES
+            .iter()
+            .position(|&k| k == name)
+            .and_then(Kinematics::from_index)
+    }
+}
+
 /// Every parameter of the model, SI units; built by [`Params::defaults`], checked by
 /// [`Params::validate`].
 #[derive(Clone, Debug, PartialEq)]
@@ -102,6 +150,8 @@ pub struct Params {
     pub alpha_stop: Vec<f64>,
     /// Stiffness of every end stop `k_stop` (N m/rad, ≥ 0).
     pub k_stop: f64,
+    /// The kinematics (issue 17): `SmallAngle` (the paper's, default) or `Exact`.
+    pub kinematics: Kinematics,
 }
 
 impl Params {
@@ -156,6 +206,7 @@ impl Params {
             d_h: 0.001,
             alpha_stop: vec![0.0; joints],
             k_stop: K_STOP_DEFAULT,
+            kinematics: Kinematics::SmallAngle,
         }
     }
 

@@ -31,7 +31,8 @@ use std::fmt;
 /// Result of the Newton solve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StaticSolution {
-    /// Node heights at equilibrium (m).
+    /// Node heights at equilibrium (m); for the exact chain its coordinates `(y_l, theta_1 …
+    /// theta_N)` (m, rad).
     pub p: Vec<f64>,
     /// Newton iterations used.
     pub iterations: usize,
@@ -107,6 +108,9 @@ pub fn equilibrium(
         return Err(StaticsError::NotFinite);
     }
     let n = chain.links();
+    if chain.is_exact() {
+        return exact_equilibrium(chain, loads);
+    }
     if let Some(g) = guess.filter(|g| g.len() == n + 1) {
         if let Ok(sol) = newton(chain, loads, g.to_vec(), WARM_ITERATIONS) {
             return Ok(sol);
@@ -194,6 +198,145 @@ fn newton(
     Err(StaticsError::NoConvergence {
         iterations: max_iterations,
         residual: norm(&q),
+    })
+}
+
+/// The exact chain's potential in its coordinates `q = (y_l, theta_1 … theta_N)` (J): joints,
+/// stops, clamp springs, gravity `Σ m g y_G,k` and the tip loads `T_r y_tip + M_r theta_N`.
+pub fn exact_potential(chain: &Chain, q: &[f64], loads: Loads) -> f64 {
+    let n = chain.links();
+    let (l, m, g) = (chain.l(), chain.m(), chain.g());
+    let mut v = chain.ground_springs().potential(q[0], q[1], loads);
+    v += (n as f64 * m * g + loads.t_r) * q[0];
+    for k in 1..=n {
+        v += l * libm::sin(q[k]) * load_beyond(chain, k, loads);
+    }
+    for i in 0..n - 1 {
+        let alpha = q[i + 2] - q[i + 1];
+        v += chain.joint(i).potential(alpha) + chain.stop_potential(i, alpha);
+    }
+    v + loads.m_r * q[n]
+}
+
+/// The downward load whose height rises with `l sin theta_k` (N): the weight of the links
+/// beyond link `k`, half of link `k`'s, and `T_r`.
+fn load_beyond(chain: &Chain, k: usize, loads: Loads) -> f64 {
+    chain.m() * chain.g() * ((chain.links() - k) as f64 + 0.5) + loads.t_r
+}
+
+/// `∂V/∂theta_k` into `grad[k]` (`k = 1 … N`; N m) and the tridiagonal `∂²V/∂theta²` (its diagonal
+/// and its off-diagonal `off[k]` between `k` and `k + 1`).
+fn exact_gradient(
+    chain: &Chain,
+    q: &[f64],
+    loads: Loads,
+    grad: &mut [f64],
+    diag: &mut [f64],
+    off: &mut [f64],
+) {
+    let n = chain.links();
+    let l = chain.l();
+    let (_, k_gnd_r) = chain.ground();
+    grad.iter_mut().for_each(|v| *v = 0.0);
+    diag.iter_mut().for_each(|v| *v = 0.0);
+    off.iter_mut().for_each(|v| *v = 0.0);
+    for k in 1..=n {
+        let (s, c) = libm::sincos(q[k]);
+        let w = load_beyond(chain, k, loads);
+        grad[k] += l * c * w;
+        diag[k] -= l * s * w;
+    }
+    for i in 0..n - 1 {
+        let alpha = q[i + 2] - q[i + 1];
+        let t = chain.joint(i).torque(alpha) + chain.stop_torque(i, alpha);
+        let kt = chain.joint(i).stiffness(alpha) + chain.stop_stiffness(i, alpha);
+        grad[i + 2] += t;
+        grad[i + 1] -= t;
+        diag[i + 1] += kt;
+        diag[i + 2] += kt;
+        off[i + 1] -= kt;
+    }
+    grad[1] += k_gnd_r * (q[1] - loads.theta_base);
+    diag[1] += k_gnd_r;
+    grad[n] += loads.m_r;
+}
+
+/// The exact chain's equilibrium: `y_l = y_base − (N m g + T_r)/k_gnd_l` in closed form (the
+/// slider carries the whole weight and `T_r`), the angles by Newton on `∂V/∂theta = 0` with the
+/// tridiagonal tangent (Thomas, O(N)) and backtracking on `V`, from the straight beam. The
+/// gravity and tip-load terms `−l sin theta_k (…)` stiffen the tangent on the side the beam
+/// deflects to, so it stays positive definite along the iteration as in the small-angle case.
+fn exact_equilibrium(chain: &Chain, loads: Loads) -> Result<StaticSolution, StaticsError> {
+    let n = chain.links();
+    let (k_gnd_l, _) = chain.ground();
+    let mut q = vec![0.0; n + 1];
+    q[0] = loads.y_base - (n as f64 * chain.m() * chain.g() + loads.t_r) / k_gnd_l;
+    let (mut grad, mut diag, mut off) = (vec![0.0; n + 1], vec![0.0; n + 1], vec![0.0; n + 1]);
+    let (mut delta, mut trial) = (vec![0.0; n + 1], q.clone());
+    let norm = |v: &[f64]| v[1..].iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let scale = n as f64 * chain.l() * ((n as f64 * chain.m() * chain.g()).abs() + loads.t_r.abs())
+        + loads.m_r.abs()
+        + chain.ground().1 * loads.theta_base.abs()
+        + 1.0;
+    for it in 1..=MAX_ITERATIONS {
+        exact_gradient(chain, &q, loads, &mut grad, &mut diag, &mut off);
+        let r0 = norm(&grad);
+        // Thomas on H delta = −grad over k = 1 … N
+        let mut c_prime = vec![0.0; n + 1];
+        let mut beta = diag[1];
+        delta[1] = -grad[1] / beta;
+        for k in 2..=n {
+            c_prime[k - 1] = off[k - 1] / beta;
+            beta = diag[k] - off[k - 1] * c_prime[k - 1];
+            delta[k] = (-grad[k] - off[k - 1] * delta[k - 1]) / beta;
+        }
+        for k in (1..n).rev() {
+            delta[k] -= c_prime[k] * delta[k + 1];
+        }
+        let v0 = exact_potential(chain, &q, loads);
+        let slope: f64 = (1..=n).map(|k| grad[k] * delta[k]).sum();
+        let mut t = 1.0;
+        let mut accepted = false;
+        for _ in 0..60 {
+            for k in 1..=n {
+                trial[k] = q[k] + t * delta[k];
+            }
+            trial[0] = q[0];
+            let v1 = exact_potential(chain, &trial, loads);
+            exact_gradient(chain, &trial, loads, &mut grad, &mut diag, &mut off);
+            if v1 <= v0 + 1e-4 * t * slope || norm(&grad) < r0 {
+                accepted = true;
+                break;
+            }
+            t *= 0.5;
+        }
+        if !accepted {
+            if r0 <= 1e-9 * scale {
+                return Ok(StaticSolution {
+                    p: q,
+                    iterations: it,
+                    residual: r0,
+                });
+            }
+            break;
+        }
+        std::mem::swap(&mut q, &mut trial);
+        if !q.iter().all(|x| x.is_finite()) {
+            return Err(StaticsError::NotFinite);
+        }
+        if t * norm(&delta) <= 8.0 * f64::EPSILON * (norm(&q) + 1e-3) {
+            exact_gradient(chain, &q, loads, &mut grad, &mut diag, &mut off);
+            return Ok(StaticSolution {
+                p: q,
+                iterations: it,
+                residual: norm(&grad),
+            });
+        }
+    }
+    exact_gradient(chain, &q, loads, &mut grad, &mut diag, &mut off);
+    Err(StaticsError::NoConvergence {
+        iterations: MAX_ITERATIONS,
+        residual: norm(&grad),
     })
 }
 
