@@ -429,7 +429,7 @@ impl Simulation {
             // the exact chain: only a fold-back is refused, a link beyond the vertical at any
             // substep (the running maximum of |theta_k| follows every substep)
             let theta_max = self.x[self.chain.layout().theta_max()];
-            if !(theta_max < crate::model::exact::FOLD_BACK) {
+            if theta_max >= crate::model::exact::FOLD_BACK || theta_max.is_nan() {
                 let k = (1..=n)
                     .max_by(|&a, &b| p[a].abs().total_cmp(&p[b].abs()))
                     .unwrap_or(1);

@@ -48,6 +48,18 @@ impl Params {
 /// largest at `alpha = 0`, the bound holds in every state. Both extremes matter: with the
 /// default preloads the stiff joints' zig-zag mode limits the step; with small preloads the
 /// overdamped joint modes (`lambda ≈ −sigma_max`) do.
+///
+/// **The exact chain** (`kinematics = exact`, issue 17) takes the same limit. Its stiffness in
+/// the unrolled coordinates `y*_k = y_l + l Σ_{j≤k} delta theta_j` is this very `K` (the joint
+/// laws act on `alpha_i = Δtheta`, the clamp springs on `y_l`, `theta_1`; the tangent is again
+/// largest at `alpha = 0`), and its kinetic energy keeps the links' rotation `J Σ omega²`
+/// exactly while only turning the barycentres' velocities: the stiff zig-zag modes that set the
+/// limit keep their inertia. The large-angle terms the linearisation adds — gravity's and the
+/// tip loads' `l sin theta (…)`, the rates' `omega² l` — are of order `g/l`, `omega²`, five
+/// orders below the joints' `(2 M0 f/pi)/J`. Not a proof for every state: checked at random
+/// large-angle states (|theta| to 1.3 rad, rates to 10 rad/s, stops engaged) against every
+/// eigenvalue of the exact Jacobian (tests/model_exact.rs), where no decaying mode leaves the
+/// RK4 region at this limit.
 pub fn rk4_stability_limit(chain: &Chain) -> f64 {
     let input = Input::of(chain);
     // the limit is a function of exactly these numbers: the analysis runs once per beam and
