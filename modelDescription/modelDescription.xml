@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="sstruct" guid="{5f03944d-abb6-f84e-fcaf-b2df742da748}" description="Preloaded 6-link compliant S-structure for cobots (paper Section 3.1, Eq. 1-15): 6 rigid links in series, 5 preloaded joints (joint 1 at the grounded left end), small-angle planar bending dynamics integrated with fixed-step RK4. Inputs: tip force T_r (positive pushes the tip down) and tip torque M_r (positive turns the last link clockwise); the robot&apos;s motion y_base, theta_base moving the clamp. Optional: a human body region hitting the tip (ISO/TS 15066 Annex A, parameter contact), joint end stops (alpha_stop). y up, angles counter-clockwise positive, SI units." author="sstruct developers" version="0.1.0" copyright="Copyright (c) the sstruct developers" license="MIT" generationTool="sstruct-fmu 0.1.0 (quick-xml)" variableNamingConvention="structured" numberOfEventIndicators="8">
+<fmiModelDescription fmiVersion="2.0" modelName="sstruct" guid="{0bcd76a5-1d02-7737-0064-e62b5aa8bfe4}" description="Preloaded 6-link compliant S-structure for cobots (paper Section 3.1, Eq. 1-15): 6 rigid links in series, 5 preloaded joints (joint 1 at the grounded left end), small-angle planar bending dynamics integrated with fixed-step RK4. Inputs: tip force T_r (positive pushes the tip down) and tip torque M_r (positive turns the last link clockwise); the robot&apos;s motion y_base, theta_base moving the clamp. Optional: a human body region hitting the tip (ISO/TS 15066 Annex A, parameter contact), joint end stops (alpha_stop). y up, angles counter-clockwise positive, SI units." author="sstruct developers" version="0.1.0" copyright="Copyright (c) the sstruct developers" license="MIT" generationTool="sstruct-fmu 0.1.0 (quick-xml)" variableNamingConvention="structured" numberOfEventIndicators="8">
   <ModelExchange modelIdentifier="sstruct" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="sstruct" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -115,6 +115,12 @@
     </SimpleType>
     <SimpleType name="Ratio">
       <Real quantity="Ratio" unit="1"/>
+    </SimpleType>
+    <SimpleType name="Kinematics">
+      <Enumeration>
+        <Item name="small_angle" value="1" description="The paper&apos;s small-angle model (Eq. 6, 12): node heights, a constant mass matrix"/>
+        <Item name="exact" value="2" description="A geometrically exact planar chain of rigid links, O(N) articulated-body dynamics"/>
+      </Enumeration>
     </SimpleType>
   </TypeDefinitions>
   <LogCategories>
@@ -602,6 +608,33 @@
     <ScalarVariable name="der(v_H_now)" valueReference="158" description="Acceleration of the body region, -F_c/m_H (0 without contact)" causality="local" variability="continuous" initial="calculated">
       <Real declaredType="Acceleration" unit="m/s2" derivative="119"/>
     </ScalarVariable>
+    <ScalarVariable name="kinematics" valueReference="159" description="Kinematics of the chain: small_angle (1, the paper&apos;s linearised model, Eq. 6 and 12; valid to theta_valid = 0.4 rad) or exact (2, a planar chain of rigid links with exact kinematics, both directions, O(N) articulated-body dynamics; valid while no link folds back, |theta| &lt; pi/2). In exact the continuous states p[0] = y_l (m), p[k] = theta[k] (rad) and v[k] their rates" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Kinematics" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[1]" valueReference="160" description="Horizontal position of the barycenter of link 1 from the clamp: exact in kinematics = exact, the straight beam&apos;s (i - 1/2) l in small_angle" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[2]" valueReference="161" description="Horizontal position of the barycenter of link 2 from the clamp: exact in kinematics = exact, the straight beam&apos;s (i - 1/2) l in small_angle" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[3]" valueReference="162" description="Horizontal position of the barycenter of link 3 from the clamp: exact in kinematics = exact, the straight beam&apos;s (i - 1/2) l in small_angle" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[4]" valueReference="163" description="Horizontal position of the barycenter of link 4 from the clamp: exact in kinematics = exact, the straight beam&apos;s (i - 1/2) l in small_angle" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[5]" valueReference="164" description="Horizontal position of the barycenter of link 5 from the clamp: exact in kinematics = exact, the straight beam&apos;s (i - 1/2) l in small_angle" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[6]" valueReference="165" description="Horizontal position of the barycenter of link 6 from the clamp: exact in kinematics = exact, the straight beam&apos;s (i - 1/2) l in small_angle" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x_tip" valueReference="166" description="Horizontal position of the tip from the clamp: exact in kinematics = exact (N l for a straight beam), N l in small_angle" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_limit" valueReference="167" description="Largest |theta| the kinematics in use are trusted to: theta_valid (0.4 rad) in small_angle, pi/2 in exact (a link beyond the vertical folds the structure back and is refused). Compare with theta_max" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -619,11 +652,11 @@
       <Unknown index="63" dependencies="129 130 131"/>
       <Unknown index="64" dependencies="130 131 132"/>
       <Unknown index="65" dependencies="126 127"/>
-      <Unknown index="66" dependencies="127 128"/>
-      <Unknown index="67" dependencies="128 129"/>
-      <Unknown index="68" dependencies="129 130"/>
-      <Unknown index="69" dependencies="130 131"/>
-      <Unknown index="70" dependencies="131 132"/>
+      <Unknown index="66" dependencies="126 127 128"/>
+      <Unknown index="67" dependencies="126 127 128 129"/>
+      <Unknown index="68" dependencies="126 127 128 129 130"/>
+      <Unknown index="69" dependencies="126 127 128 129 130 131"/>
+      <Unknown index="70" dependencies="126 127 128 129 130 131 132"/>
       <Unknown index="71" dependencies="126 127"/>
       <Unknown index="72" dependencies="126 127 128"/>
       <Unknown index="73" dependencies="126 127 128 129"/>
@@ -635,36 +668,43 @@
       <Unknown index="79" dependencies="128 129 130"/>
       <Unknown index="80" dependencies="129 130 131"/>
       <Unknown index="81" dependencies="130 131 132"/>
-      <Unknown index="82" dependencies="132"/>
-      <Unknown index="83" dependencies="139"/>
+      <Unknown index="82" dependencies="126 127 128 129 130 131 132"/>
+      <Unknown index="83" dependencies="127 128 129 130 131 132 133 134 135 136 137 138 139"/>
       <Unknown index="84" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
       <Unknown index="85" dependencies="131 132"/>
       <Unknown index="86" dependencies="138 139"/>
-      <Unknown index="87" dependencies="89 90 132 139"/>
-      <Unknown index="88" dependencies="89 132"/>
+      <Unknown index="87" dependencies="89 90 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="88" dependencies="89 126 127 128 129 130 131 132"/>
       <Unknown index="89" dependencies="89"/>
       <Unknown index="90" dependencies="90"/>
       <Unknown index="91" dependencies="126 127 128 129 130 131 132"/>
       <Unknown index="92" dependencies="126 127 128 129 130 131 132"/>
-      <Unknown index="93" dependencies="90 119 133 134 135 136 137 138 139"/>
+      <Unknown index="93" dependencies="90 119 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
       <Unknown index="94" dependencies="89 102 103 118 126 127 128 129 130 131 132"/>
       <Unknown index="95" dependencies="95"/>
       <Unknown index="96" dependencies="96"/>
       <Unknown index="97" dependencies="126 127 128 129 130 131 132"/>
       <Unknown index="98" dependencies="102 103 126 127"/>
       <Unknown index="99" dependencies="126 127 128 129 130 131 132"/>
-      <Unknown index="100" dependencies="89 132"/>
+      <Unknown index="100" dependencies="89 126 127 128 129 130 131 132"/>
       <Unknown index="101" dependencies="89 90 95 96 102 103 118 119 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
       <Unknown index="115" dependencies="102 126"/>
       <Unknown index="116" dependencies="103 126 127"/>
-      <Unknown index="117" dependencies="118 132"/>
+      <Unknown index="117" dependencies="118 126 127 128 129 130 131 132"/>
       <Unknown index="118" dependencies="118"/>
       <Unknown index="119" dependencies="119"/>
-      <Unknown index="120" dependencies="118 119 132"/>
+      <Unknown index="120" dependencies="118 119 126 127 128 129 130 131 132"/>
       <Unknown index="121" dependencies=""/>
       <Unknown index="122" dependencies=""/>
       <Unknown index="123" dependencies=""/>
       <Unknown index="124" dependencies=""/>
+      <Unknown index="161" dependencies="127"/>
+      <Unknown index="162" dependencies="127 128"/>
+      <Unknown index="163" dependencies="127 128 129"/>
+      <Unknown index="164" dependencies="127 128 129 130"/>
+      <Unknown index="165" dependencies="127 128 129 130 131"/>
+      <Unknown index="166" dependencies="127 128 129 130 131 132"/>
+      <Unknown index="167" dependencies="127 128 129 130 131 132"/>
     </Outputs>
     <Derivatives>
       <Unknown index="140" dependencies="133"/>
@@ -682,11 +722,11 @@
       <Unknown index="152" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
       <Unknown index="153" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
       <Unknown index="154" dependencies="90"/>
-      <Unknown index="155" dependencies="89 90 132 139"/>
-      <Unknown index="156" dependencies="89 90 132 133 134 135 136 137 138 139"/>
-      <Unknown index="157" dependencies="51 52 138 139"/>
+      <Unknown index="155" dependencies="89 90 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="156" dependencies="89 90 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="157" dependencies="51 52 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
       <Unknown index="158" dependencies="119"/>
-      <Unknown index="159" dependencies="118 132"/>
+      <Unknown index="159" dependencies="118 126 127 128 129 130 131 132"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="40"/>
@@ -792,6 +832,14 @@
       <Unknown index="157"/>
       <Unknown index="158"/>
       <Unknown index="159"/>
+      <Unknown index="161"/>
+      <Unknown index="162"/>
+      <Unknown index="163"/>
+      <Unknown index="164"/>
+      <Unknown index="165"/>
+      <Unknown index="166"/>
+      <Unknown index="167"/>
+      <Unknown index="168"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

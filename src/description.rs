@@ -11,7 +11,7 @@
 
 use crate::integrate::exchange::event_indicator_count;
 use crate::log_categories::{Category, FmiVersion};
-use crate::model::params::Params;
+use crate::model::params::{Kinematics, Params};
 use crate::variables::{
     derivative_index, derivative_of, state_dependencies, Causality, Family, Initial, Table, Unit,
     Var, VarType, Variability, Variable,
@@ -269,6 +269,7 @@ pub fn type_name(t: VarType) -> &'static str {
         VarType::Real => "Real",
         VarType::Integer => "Integer",
         VarType::Boolean => "Boolean",
+        VarType::Enumeration => "Enumeration",
     }
 }
 
@@ -279,7 +280,7 @@ pub fn start_attribute(v: &Variable, defaults: &Params) -> Option<String> {
     let x = crate::variables::start_value(v, defaults)?;
     Some(match v.family.ty {
         VarType::Real => format!("{x:?}"),
-        VarType::Integer => format!("{}", x as i64),
+        VarType::Integer | VarType::Enumeration => format!("{}", x as i64),
         VarType::Boolean => (if x != 0.0 { "true" } else { "false" }).to_string(),
     })
 }
@@ -470,8 +471,36 @@ fn write_types<W: Write>(w: &mut Writer<W>, table: &Table) -> io::Result<()> {
                         Ok(())
                     })?;
             }
+            // the one Enumeration type, kinematics' (issue 17)
+            w.create_element("SimpleType")
+                .with_attribute(("name", KINEMATICS_TYPE))
+                .write_inner_content(|w| {
+                    w.create_element("Enumeration")
+                        .write_inner_content(write_kinematics_items)?;
+                    Ok(())
+                })?;
             Ok(())
         })?;
+    Ok(())
+}
+
+/// The name of the Enumeration type of `kinematics`.
+pub const KINEMATICS_TYPE: &str = "Kinematics";
+
+/// The items of the kinematics Enumeration, values 1-based in [`Kinematics::NAMES`] order (the
+/// same `<Item>` elements in FMI 2.0 and 3.0).
+pub(crate) fn write_kinematics_items<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
+    let descriptions = [
+        "The paper's small-angle model (Eq. 6, 12): node heights, a constant mass matrix",
+        "A geometrically exact planar chain of rigid links, O(N) articulated-body dynamics",
+    ];
+    for (i, (name, description)) in Kinematics::NAMES.iter().zip(descriptions).enumerate() {
+        w.create_element("Item")
+            .with_attribute(("name", *name))
+            .with_attribute(("value", (i + 1).to_string().as_str()))
+            .with_attribute(("description", description))
+            .write_empty()?;
+    }
     Ok(())
 }
 
@@ -529,6 +558,9 @@ fn write_variables<W: Write>(
                     .map(|s| (table.state_variable(s).vr + 1).to_string());
                 sv.write_inner_content(|w| {
                     let mut el = w.create_element(type_name(f.ty));
+                    if f.ty == VarType::Enumeration {
+                        el = el.with_attribute(("declaredType", KINEMATICS_TYPE));
+                    }
                     if let Some(u) = f.unit {
                         el = el
                             .with_attribute(("declaredType", u.declared_type().0))

@@ -86,7 +86,7 @@ pub fn start_attribute(v: &Variable3) -> Option<String> {
             let x = start_value(&var, &defaults).expect("has_start");
             match f.ty {
                 VarType::Real => format!("{x:?}"),
-                VarType::Integer => format!("{}", x as i64),
+                VarType::Integer | VarType::Enumeration => format!("{}", x as i64),
                 VarType::Boolean => (if x != 0.0 { "true" } else { "false" }).to_string(),
             }
         })
@@ -229,6 +229,10 @@ fn write_types<W: Write>(w: &mut Writer<W>, table: &Table) -> io::Result<()> {
                 }
                 el.write_empty()?;
             }
+            // the one Enumeration type, kinematics' (issue 17)
+            w.create_element("EnumerationType")
+                .with_attribute(("name", crate::description::KINEMATICS_TYPE))
+                .write_inner_content(crate::description::write_kinematics_items)?;
             Ok(())
         })?;
     Ok(())
@@ -250,6 +254,9 @@ fn write_variables<W: Write>(w: &mut Writer<W>) -> io::Result<()> {
                     .with_attribute(("variability", v.variability()));
                 if let Some(i) = v.initial() {
                     el = el.with_attribute(("initial", i));
+                }
+                if v.ty() == crate::variables3::Type3::Enumeration {
+                    el = el.with_attribute(("declaredType", crate::description::KINEMATICS_TYPE));
                 }
                 if let Some(u) = v.family().and_then(|f| f.unit) {
                     el = el

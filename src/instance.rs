@@ -14,8 +14,8 @@
 
 use crate::integrate::{InitError, Simulation, StepError};
 use crate::model::chain::{Chain, Loads};
-use crate::model::outputs::Outputs;
-use crate::model::params::{rule_of, ParamError, Params};
+use crate::model::outputs::{horizontal, Outputs};
+use crate::model::params::{rule_of, Kinematics, ParamError, Params};
 use crate::model::statics::{self, YieldLoad};
 use crate::variables::{
     derivative_index, param_mut, param_value, state_index, Causality, LookupError, Place, Table,
@@ -55,6 +55,15 @@ pub enum AccessError {
         /// The value given.
         value: f64,
     },
+    /// An Enumeration was given a value that is none of its items'.
+    NotAnItem {
+        /// Variable name.
+        name: String,
+        /// The value given.
+        value: f64,
+        /// The items, value 1 first.
+        items: &'static [&'static str],
+    },
     /// The initial state could not be computed with the parameters as set.
     Init(InitError),
     /// The value is not finite even at the last good state (see [`Instance::get_last_good`]).
@@ -77,6 +86,14 @@ impl fmt::Display for AccessError {
             AccessError::Invalid(e) => write!(f, "{e}"),
             AccessError::NotBoolean { name, value } => {
                 write!(f, "{name} = {value}: a Boolean takes 0 (false) or 1 (true)")
+            }
+            AccessError::NotAnItem { name, value, items } => {
+                let list: Vec<String> = items
+                    .iter()
+                    .enumerate()
+                    .map(|(i, item)| format!("{} ({item})", i + 1))
+                    .collect();
+                write!(f, "{name} = {value}: the items are {}", list.join(", "))
             }
             AccessError::Init(e) => write!(f, "{e}"),
             AccessError::NotFinite { name } => write!(
@@ -283,6 +300,10 @@ impl Instance {
         Ok(match v.family.var {
             Var::Time => self.time(),
             Var::HStable => self.h_stable()?,
+            Var::ThetaLimit => crate::model::outputs::theta_valid(self.params.kinematics),
+            // the horizontal positions read the state only (no input)
+            Var::X => self.with_simulation(|sim| horizontal(sim.chain(), sim.state()).0[i])?,
+            Var::XTip => self.with_simulation(|sim| horizontal(sim.chain(), sim.state()).1)?,
             Var::TYieldDown => self.yield_load(i)?.down,
             Var::TYieldUp => self.yield_load(i)?.up,
             Var::TR => self.loads.t_r,
@@ -359,6 +380,7 @@ impl Instance {
                 Var::MR => self.good_loads.m_r,
                 Var::YBase => self.good_loads.y_base,
                 Var::ThetaBase => self.good_loads.theta_base,
+                Var::X | Var::XTip => self.get_var(v)?,
                 var if var_is_output(var) => {
                     self.with_good_outputs(|o| output(o, var, v.element()))?
                 }
@@ -496,6 +518,14 @@ impl Instance {
                     value,
                 });
             }
+        } else if fam.ty == VarType::Enumeration {
+            if !(value == 1.0 || value == 2.0) {
+                return Err(AccessError::NotAnItem {
+                    name: v.name(),
+                    value,
+                    items: &Kinematics::NAMES,
+                });
+            }
         } else {
             rule_of(fam.name)
                 .check(v.name(), value)
@@ -504,6 +534,9 @@ impl Instance {
         match param_mut(&mut self.params, fam.var, v.element()) {
             Some(Place::Real(x)) => *x = value,
             Some(Place::Flag(b)) => *b = value == 1.0,
+            Some(Place::Item(k)) => {
+                *k = Kinematics::from_index(value as usize - 1).expect("checked above")
+            }
             None => return Err(not_settable("is not a settable parameter")),
         }
         self.invalidate_all();

@@ -9,7 +9,7 @@
 //! by all types. Nothing per variable is stored, so a table for 60 000 links costs nothing.
 
 use crate::model::outputs::SMALL_ANGLE_VALIDITY;
-use crate::model::params::Params;
+use crate::model::params::{Kinematics, Params};
 use std::fmt;
 
 /// FMI base type of a variable.
@@ -21,6 +21,20 @@ pub enum VarType {
     Integer,
     /// `fmi2Boolean` (C `int`, 0 or 1).
     Boolean,
+    /// An Enumeration (issue 17: `kinematics`), read and written through `fmi2Get/SetInteger`
+    /// (FMI 2.0) or `fmi3Get/SetInt64` (FMI 3.0) as the item's value, 1-based: `1` =
+    /// `small_angle`, `2` = `exact` ([`crate::model::params::Kinematics::NAMES`]).
+    Enumeration,
+}
+
+impl VarType {
+    /// The FMI 2.0 accessor type: an Enumeration is read and written as an Integer.
+    pub fn accessor(self) -> VarType {
+        match self {
+            VarType::Enumeration => VarType::Integer,
+            t => t,
+        }
+    }
 }
 
 /// FMI 2.0 causality.
@@ -329,6 +343,10 @@ pub enum Var {
     DerWExt,
     DerYH,
     DerVHNow,
+    Kinematics,
+    X,
+    XTip,
+    ThetaLimit,
 }
 
 /// One family of variables: everything the model description says about them.
@@ -579,7 +597,16 @@ pub static FAMILIES: &[Family] = &[
         "Derivative of the body region's height, v_H_now"),
     family!(DerVHNow, "der(v_H_now)", Scalar, Real, Local, Continuous, CALC, Some(Unit::MetrePerSecond2),
         "Acceleration of the body region, -F_c/m_H (0 without contact)"),
-    // ---- calculated parameters ----
+    // ---- issue 17: the exact kinematics (appended, so every earlier value reference stays as
+    // it was) ----
+    family!(Kinematics, "kinematics", Scalar, Enumeration, Parameter, Fixed, EX, None,
+        "Kinematics of the chain: small_angle (1, the paper's linearised model, Eq. 6 and 12; valid to theta_valid = 0.4 rad) or exact (2, a planar chain of rigid links with exact kinematics, both directions, O(N) articulated-body dynamics; valid while no link folds back, |theta| < pi/2). In exact the continuous states p[0] = y_l (m), p[k] = theta[k] (rad) and v[k] their rates"),
+    family!(X, "x", PerLink, Real, Output, Continuous, CALC, Some(Unit::Metre),
+        "Horizontal position of the barycenter of link {i} from the clamp: exact in kinematics = exact, the straight beam's (i - 1/2) l in small_angle"),
+    family!(XTip, "x_tip", Scalar, Real, Output, Continuous, CALC, Some(Unit::Metre),
+        "Horizontal position of the tip from the clamp: exact in kinematics = exact (N l for a straight beam), N l in small_angle"),
+    family!(ThetaLimit, "theta_limit", Scalar, Real, CalculatedParameter, Fixed, CALC, Some(Unit::Radian),
+        "Largest |theta| the kinematics in use are trusted to: theta_valid (0.4 rad) in small_angle, pi/2 in exact (a link beyond the vertical folds the structure back and is refused). Compare with theta_max"),
 ];
 
 /// One variable of a laid-out table.
@@ -874,18 +901,51 @@ pub fn state_dependencies(v: &Variable, n: usize) -> Vec<usize> {
         Var::DerVHNow => vec![p(n), y_h],
         _ => Vec::new(),
     };
+    // one model description serves both kinematics: the union of their dependencies
+    s.extend(exact_state_dependencies(v, n));
     s.sort_unstable();
     s.dedup();
     s
 }
 
+/// The state dependencies of `v` in `kinematics = exact` (issue 17) beyond the small-angle
+/// ones of [`state_dependencies`]: the exact chain's states are `p = (y_l, theta_1 …
+/// theta_N)` and their rates, so the tip's height reads every `p`, its velocity every `p` and
+/// `v`, the paper's heights `y[k]` at the exact angles `p[0..=k]`, the kinetic energy the angles.
+fn exact_state_dependencies(v: &Variable, n: usize) -> Vec<usize> {
+    let nodes = n + 1;
+    let vel = |k: usize| nodes + k;
+    let [y_m, v_m, _, _, y_h, v_h] = [0, 1, 2, 3, 4, 5].map(|i| 2 * nodes + i);
+    let all_p = || 0..nodes;
+    let all_pv = || 0..2 * nodes;
+    // the angles and every rate: what a velocity reads (y_l's height is not in it)
+    let angles_rates = || (1..nodes).chain((0..nodes).map(vel));
+    let k = v.index;
+    match v.family.var {
+        Var::Y => (0..=k).collect(),
+        Var::X => (1..=k).collect(),
+        Var::XTip => (1..nodes).collect(),
+        Var::YTip => all_p().collect(),
+        Var::VTip | Var::DerWExt => angles_rates().collect(),
+        Var::FD | Var::DerVM | Var::DerEDiss => all_pv().chain([y_m, v_m]).collect(),
+        Var::ECable | Var::EImpactor => all_p().chain([y_m]).collect(),
+        Var::EKin => angles_rates().chain([v_m, v_h]).collect(),
+        Var::FC | Var::DerVHNow => all_p().chain([y_h]).collect(),
+        Var::EContact => all_p().chain([y_h, v_h]).collect(),
+        Var::ATip | Var::DerV => all_pv().chain([y_m, v_m, y_h]).collect(),
+        _ => Vec::new(),
+    }
+}
+
 /// Where a parameter is stored in [`Params`]: a real field or a Boolean flag.
 #[derive(Debug, PartialEq)]
-pub enum Place<R, F> {
+pub enum Place<R, F, E> {
     /// A real parameter.
     Real(R),
     /// A Boolean parameter.
     Flag(F),
+    /// An Enumeration parameter (`kinematics`).
+    Item(E),
 }
 
 /// The one mapping from a settable parameter family (element `i`, 0-based) to its field in
@@ -906,6 +966,7 @@ macro_rules! param_place {
             Var::F => p.f.$get(i).map(Place::Real),
             Var::HInt => Some(Place::Real(& $($mut_)? p.h_int)),
             Var::InitStatic => Some(Place::Flag(& $($mut_)? p.init_static)),
+            Var::Kinematics => Some(Place::Item(& $($mut_)? p.kinematics)),
             Var::LocateEvents => Some(Place::Flag(& $($mut_)? p.locate_events)),
             Var::Impactor => Some(Place::Flag(& $($mut_)? p.impactor)),
             Var::MD => Some(Place::Real(& $($mut_)? p.m_d)),
@@ -930,12 +991,16 @@ macro_rules! param_place {
 
 /// The field of settable parameter family `var` (element `i`, 0-based) in `p`; `None` for any
 /// other variable.
-pub fn param_ref(p: &Params, var: Var, i: usize) -> Option<Place<&f64, &bool>> {
+pub fn param_ref(p: &Params, var: Var, i: usize) -> Option<Place<&f64, &bool, &Kinematics>> {
     param_place!(p, var, i, get,)
 }
 
 /// The field of settable parameter family `var` (element `i`, 0-based) in `p`, writable.
-pub fn param_mut(p: &mut Params, var: Var, i: usize) -> Option<Place<&mut f64, &mut bool>> {
+pub fn param_mut(
+    p: &mut Params,
+    var: Var,
+    i: usize,
+) -> Option<Place<&mut f64, &mut bool, &mut Kinematics>> {
     param_place!(p, var, i, get_mut, mut)
 }
 
@@ -951,6 +1016,8 @@ pub fn param_value(p: &Params, var: Var, i: usize) -> Option<f64> {
     param_ref(p, var, i).map(|place| match place {
         Place::Real(x) => *x,
         Place::Flag(b) => f64::from(u8::from(*b)),
+        // the Enumeration's item value, 1-based
+        Place::Item(k) => (k.index() + 1) as f64,
     })
 }
 

@@ -63,6 +63,8 @@ pub enum Type3 {
     UInt64,
     /// `fmi3Boolean`.
     Boolean,
+    /// An Enumeration (`kinematics`), accessed through `fmi3Get/SetInt64`.
+    Enumeration,
 }
 
 impl Type3 {
@@ -73,6 +75,7 @@ impl Type3 {
             Type3::Int32 => "Int32",
             Type3::UInt64 => "UInt64",
             Type3::Boolean => "Boolean",
+            Type3::Enumeration => "Enumeration",
         }
     }
 }
@@ -194,6 +197,7 @@ impl Variable3 {
         match self.family().map(|f| f.ty) {
             Some(VarType::Real) => Type3::Float64,
             Some(VarType::Integer) => Type3::Int32,
+            Some(VarType::Enumeration) => Type3::Enumeration,
             _ => Type3::Boolean,
         }
     }

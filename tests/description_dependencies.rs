@@ -53,21 +53,28 @@ fn unknowns(n: usize) -> Vec<(String, Vec<String>)> {
 
 #[test]
 fn unknowns_change_with_an_input_or_a_state_exactly_when_they_declare_it() {
-    // (N, impactor, body region with an end stop on every joint, time of the check)
+    // (N, impactor, body region with an end stop on every joint, time of the check,
+    // kinematics: 1 small_angle, 2 exact)
     let configs = [
         // the short beam settles fast: check it while it still moves
-        (2, false, false, 0.05),
-        (6, false, false, 0.3),
+        (2, false, false, 0.05, 1.0),
+        (6, false, false, 0.3, 1.0),
         // the cable taut (from 0.225 s until the mass rebounds)
-        (6, true, false, 0.25),
+        (6, true, false, 0.25, 1.0),
         // in contact from about 0.1 s (gap 1 mm at 0.01 m/s) until the body rebounds
-        (6, false, true, 0.12),
-        (12, false, false, 0.3),
+        (6, false, true, 0.12, 1.0),
+        (12, false, false, 0.3, 1.0),
+        // the exact chain (issue 17), whose tip reads every state: the XML declares the union
+        // of both kinematics' dependencies
+        (6, false, false, 0.3, 2.0),
+        (6, true, false, 0.25, 2.0),
+        (6, false, true, 0.12, 2.0),
     ];
-    // (unknown, state) pairs seen to act at N = 6, over its three configurations
+    // (unknown, state) pairs seen to act at N = 6, over its configurations
     let mut seen: HashSet<(String, String)> = HashSet::new();
-    for (n, impactor, contact, t_check) in configs {
+    for (n, impactor, contact, t_check, kinematics) in configs {
         let mut inst = Instance::new(n).unwrap();
+        inst.set_by_name("kinematics", kinematics).unwrap();
         if impactor {
             inst.set_by_name("impactor", 1.0).unwrap();
         }
@@ -178,7 +185,12 @@ fn unknowns_change_with_an_input_or_a_state_exactly_when_they_declare_it() {
     // elongation in der(E_diss): its dissipation (F_d - k_d e) de/dt is c_d (de/dt)^2 while
     // the cable pulls and -k_d e de/dt only while its force is clipped at 0 (the drop mass
     // rebounding faster than the cable relaxes), a regime this run never enters
-    let only_when_clipped = ["der(E_diss) on p[6]", "der(E_diss) on y_m"];
+    // (the exact chain's y_l = p[0] enters der(E_diss) through e alone, so likewise)
+    let only_when_clipped = [
+        "der(E_diss) on p[6]",
+        "der(E_diss) on y_m",
+        "der(E_diss) on p[0]",
+    ];
     let mut unseen = Vec::new();
     for (name, deps) in unknowns(6) {
         for d in deps.iter().filter(|d| state_names(6).contains(d)) {

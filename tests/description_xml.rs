@@ -234,7 +234,7 @@ fn start_values_round_trip_exactly() {
             let expected = start_value(&v, &defaults).expect("start written from the table");
             let got = match ty.name.as_str() {
                 "Real" => text.parse::<f64>().unwrap(),
-                "Integer" => text.parse::<i64>().unwrap() as f64,
+                "Integer" | "Enumeration" => text.parse::<i64>().unwrap() as f64,
                 "Boolean" => match text {
                     "true" => 1.0,
                     "false" => 0.0,
@@ -269,8 +269,20 @@ fn units_and_declared_types_are_all_defined() {
             .child("TypeDefinitions")
             .unwrap()
             .all("SimpleType")
-            .map(|t| (t.attr("name").unwrap(), t.child("Real").unwrap()))
+            // the Real types; the one Enumeration type (kinematics) has no unit
+            .filter_map(|t| Some((t.attr("name").unwrap(), t.child("Real")?)))
             .collect();
+        let enumeration = root
+            .child("TypeDefinitions")
+            .unwrap()
+            .all("SimpleType")
+            .find_map(|t| t.child("Enumeration"))
+            .expect("the kinematics Enumeration type");
+        let items: Vec<(&str, &str)> = enumeration
+            .all("Item")
+            .map(|i| (i.attr("name").unwrap(), i.attr("value").unwrap()))
+            .collect();
+        assert_eq!(items, [("small_angle", "1"), ("exact", "2")]);
         for u in Unit::ALL {
             if let Some(def) = units.get(u.name()) {
                 let base = def.child("BaseUnit").expect("BaseUnit");
@@ -448,7 +460,8 @@ fn model_structure_points_at_the_right_variables_with_real_dependencies() {
             );
             // spot checks of the state part (the runtime test checks all of them)
             let want: Option<Vec<String>> = match name.as_str() {
-                "y_tip" => Some(vec![p(n)]),
+                // in kinematics = exact the tip height is y_l + l sum sin theta_k: every p
+                "y_tip" => Some(all_p.clone()),
                 "y_l" | "F_base" => Some(vec![p(0)]),
                 "theta[1]" => Some(vec![p(0), p(1)]),
                 "a_tip" => Some(dense.clone()),
@@ -469,17 +482,26 @@ fn model_structure_points_at_the_right_variables_with_real_dependencies() {
                 s if s.starts_with("p[") => (vec![], vec![format!("v{}", &s[1..])]),
                 s if s.starts_with("v[") => (all4.clone(), dense.clone()),
                 "y_m" => (vec![], vec!["v_m".into()]),
-                "v_m" => (vec![], vec![p(n), v(n), "y_m".into(), "v_m".into()]),
-                "E_diss" => (
+                // the tip's height and velocity read every p and v in kinematics = exact (the
+                // XML declares the union of both kinematics' dependencies)
+                "v_m" | "E_diss" => (
                     vec![],
-                    (0..=n)
-                        .map(v)
-                        .chain([p(n), "y_m".into(), "v_m".into()])
+                    all_p
+                        .iter()
+                        .cloned()
+                        .chain((0..=n).map(v))
+                        .chain(["y_m".into(), "v_m".into()])
                         .collect(),
                 ),
-                "W_ext" => (vec!["T_r", "M_r"], vec![v(n - 1), v(n)]),
+                "W_ext" => (
+                    vec!["T_r", "M_r"],
+                    (1..=n).map(p).chain((0..=n).map(v)).collect(),
+                ),
                 "y_H" => (vec![], vec!["v_H_now".into()]),
-                "v_H_now" => (vec![], vec![p(n), "y_H".into()]),
+                "v_H_now" => (
+                    vec![],
+                    all_p.iter().cloned().chain(["y_H".into()]).collect(),
+                ),
                 other => panic!("unexpected state {other}"),
             };
             assert_eq!(inputs, want_inputs, "input dependencies of {name}");

@@ -53,7 +53,8 @@ pub extern "C" fn sstruct_new(n_links: usize) -> *mut SstructModel {
 }
 
 /// Sets a parameter or an input by its FMU name, e.g. `"M0[2]"` (N m), `"T_r"` (N, positive
-/// pushes the tip down), `"impactor"` (0 or 1). Parameters only before `sstruct_initialize`;
+/// pushes the tip down), `"impactor"` (0 or 1), `"kinematics"` (1 `small_angle`, 2 `exact`).
+/// Parameters only before `sstruct_initialize`;
 /// the inputs `T_r`, `M_r`, `y_base` and `theta_base` at any time (held over each step).
 /// Non-finite values and values outside a parameter's range are refused
 /// (`SSTRUCT_ERR_INVALID_VALUE`); outputs, calculated
@@ -83,7 +84,8 @@ pub unsafe extern "C" fn sstruct_set(
 }
 
 /// Reads any variable by its FMU name, e.g. `"y_tip"` (m), `"alpha[1]"` (rad), `"F_d"` (N),
-/// into `*value` (Booleans as 0/1, `N` as a number). Before `sstruct_initialize`, outputs give
+/// into `*value` (Booleans as 0/1, an Enumeration as its item's value — `kinematics`: 1
+/// `small_angle`, 2 `exact` —, `N` as a number). Before `sstruct_initialize`, outputs give
 /// the provisional initial value: that of the initial state the parameters and inputs as set
 /// would give (computed on demand). `*value` is left unchanged on failure.
 ///

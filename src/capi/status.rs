@@ -80,6 +80,7 @@ impl Fail {
             AccessError::Invalid(_) if reading => SSTRUCT_ERR_INVALID_MODEL,
             AccessError::Invalid(_)
             | AccessError::NotBoolean { .. }
+            | AccessError::NotAnItem { .. }
             | AccessError::WrongType { .. } => SSTRUCT_ERR_INVALID_VALUE,
         };
         Fail::new(status, e.to_string())

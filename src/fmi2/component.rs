@@ -152,7 +152,7 @@ impl Component {
             .table()
             .by_vr(vr)
             .map_err(|e| e.to_string())?;
-        if v.family.ty != ty {
+        if v.family.ty.accessor() != ty {
             return Err(format!(
                 "variable {} (vr {vr}) is {:?}, not {ty:?}",
                 v.name(),

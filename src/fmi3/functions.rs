@@ -834,7 +834,7 @@ pub unsafe extern "C" fn fmi3SetUInt32(
     )
 }
 
-/// `fmi3GetInt64`: this FMU has no Int64 variables.
+/// `fmi3GetInt64`: the Enumeration `kinematics` (its item's value, 1-based).
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetInt64(
     instance: fmi3Instance,
@@ -850,11 +850,15 @@ pub unsafe extern "C" fn fmi3GetInt64(
         nValueReferences,
         values,
         nValues,
-        |_, vrs, _| no_variables_of(vrs, "Int64"),
+        |comp, vrs, out| {
+            comp.get(vrs, Type3::Enumeration, nValues, |k, x| {
+                out[k] = x as fmi3Int64
+            })
+        },
     )
 }
 
-/// `fmi3SetInt64`: this FMU has no Int64 variables.
+/// `fmi3SetInt64`: the Enumeration `kinematics` (an item's value, 1-based).
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetInt64(
     instance: fmi3Instance,
@@ -870,7 +874,8 @@ pub unsafe extern "C" fn fmi3SetInt64(
         nValueReferences,
         values,
         nValues,
-        |_, vrs, _| no_variables_of(vrs, "Int64"),
+        // an Int64 beyond 2^53 is no item either way; the setter refuses every non-item
+        |comp, vrs, v| comp.set(vrs, Type3::Enumeration, nValues, |k| v[k] as f64),
     )
 }
 

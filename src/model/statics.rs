@@ -424,16 +424,25 @@ pub fn stiffness_curve(
     m_r: f64,
 ) -> Result<Vec<CurvePoint>, StaticsError> {
     let n = chain.links();
+    // the tip height: the last node's, or the exact chain's y_l + l Σ sin theta_k
+    let tip = |p: &[f64]| {
+        if chain.is_exact() {
+            super::exact::tip_height(chain.l(), p)
+        } else {
+            p[n]
+        }
+    };
     let reference = equilibrium(chain, Loads::tip(0.0, m_r), None)?;
-    let y0 = reference.p[n];
+    let y0 = tip(&reference.p);
     let mut guess = reference.p;
     let mut out = Vec::with_capacity(t_r.len());
     for &t in t_r {
         let sol = equilibrium(chain, Loads::tip(t, m_r), Some(&guess))?;
+        let y_tip = tip(&sol.p);
         out.push(CurvePoint {
             t_r: t,
-            y_tip: sol.p[n],
-            deflection: sol.p[n] - y0,
+            y_tip,
+            deflection: y_tip - y0,
         });
         guess = sol.p;
     }
