@@ -30,7 +30,7 @@ fi
 if [[ ! -f $STAMP ]] || [[ $(cat "$STAMP") != "$want" ]]; then
     echo "setup: installing requirements.txt into $VENV"
     $VENV/bin/python -m pip install --disable-pip-version-check -q -r requirements.txt
-    $VENV/bin/python -c 'import fmpy, numpy, matplotlib, pytest, dask, distributed, scipy; print("setup: FMPy", fmpy.__version__, "numpy", numpy.__version__, "matplotlib", matplotlib.__version__, "pytest", pytest.__version__, "dask", dask.__version__, "scipy", scipy.__version__)'
+    $VENV/bin/python -c 'import fmpy, numpy, matplotlib, pytest, dask, distributed, scipy, pinocchio; print("setup: FMPy", fmpy.__version__, "numpy", numpy.__version__, "matplotlib", matplotlib.__version__, "pytest", pytest.__version__, "dask", dask.__version__, "scipy", scipy.__version__, "pinocchio", pinocchio.__version__)'
     echo "$want" > "$STAMP"
 else
     echo "setup: $VENV is up to date with requirements.txt"
