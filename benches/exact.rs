@@ -6,8 +6,8 @@
 //!   on the same chain through its Python binding, timed in a Python loop minus the same loop
 //!   calling a no-op (`benches/support/pin_aba.py`; skipped when `.venv` has no Pinocchio).
 //!
-//! The state: 2 ms into a swing from a 0.2 rad bend per joint, so both chains move at large
-//! (exact) angles and the atan of Eq. 1 takes its full path.
+//! The state: 2 ms into a swing from a 1 rad bend (the tip link at 1 rad), so both chains move
+//! at large angles and the atan of Eq. 1 takes its full path.
 
 use sstruct::integrate::{LoadedChain, Rk4};
 use sstruct::model::chain::Chain;
@@ -22,12 +22,13 @@ fn min_med(mut v: Vec<f64>) -> (f64, f64) {
     (v[0], v[v.len() / 2])
 }
 
-/// A moving state of `kinematics` at N = `n`: released from 0.2/sqrt(N/6) rad per joint.
+/// A moving state of `kinematics` at N = `n`: released from a bend of 1 rad at the tip, spread
+/// evenly over the joints.
 fn moving(n: usize, kinematics: Kinematics) -> (Params, Vec<f64>) {
     let mut p = Params::defaults(n);
     p.kinematics = kinematics;
     p.init_static = false;
-    let bend = 0.2 / (n as f64 / 6.0).sqrt();
+    let bend = 1.0 / (n - 1) as f64;
     p.q_start = vec![0.0; n + 1];
     p.q_start[2..].iter_mut().for_each(|a| *a = bend);
     let mut sim = Simulation::new(p.clone(), Loads::default(), 0.0).unwrap();

@@ -39,6 +39,13 @@
 //! the two passes; one evaluation costs one `sincos` and one joint law per link and allocates
 //! nothing (a stack buffer for `N ≤ 8`, else a buffer per thread, grown once).
 //!
+//! **Cost** (`cargo bench --bench exact`): ≈ 3.6–3.9× the small-angle RK4 step at N = 6 and
+//! 600, ≈ 45 ns per link. The tip-to-clamp pass is one chain of dependent operations, each
+//! link's `D_k` (a division) waiting on `A_{k+1}`: ≈ 60 cycles of latency per link that no
+//! reordering hides (an inline `sincos` in place of libm's changed nothing measurable). The
+//! small-angle chain's constant mass matrix has no such chain at run time.
+//! Against Pinocchio's `aba` through its Python binding: ≈ 0.1× its time per evaluation.
+//!
 //! **Generalized torques** `τ_k = S_k − S_{k−1}` with the joint moments
 //! `S_i = M_i(alpha_i) + stop_i(alpha_i) + c0 alpha_dot_i` (Eq. 1, end stops, damping; `S_0 = S_N
 //! = 0`), plus `−k_gnd_r (theta_1 − theta_base)` on link 1 and `−M_r` on link N (Eq. 15, 12).
@@ -56,6 +63,7 @@ use super::cable::CableRegime;
 use super::chain::{Chain, Energies, Layout, Loads, Regimes};
 use super::scalar::{Dual, Scalar};
 use super::stops::StopRegime;
+use libm::sincos;
 use std::cell::RefCell;
 
 /// The largest link angle `|theta_k|` (rad) of the exact model: a link beyond the vertical folds
@@ -102,7 +110,7 @@ impl Inputs<f64> {
 #[inline]
 pub fn tip_height(l: f64, q: &[f64]) -> f64 {
     let n = q.len() - 1;
-    let s: f64 = q[1..=n].iter().map(|&t| libm::sin(t)).sum();
+    let s: f64 = q[1..=n].iter().map(|&t| sincos(t).0).sum();
     q[0] + l * s
 }
 
@@ -110,7 +118,7 @@ pub fn tip_height(l: f64, q: &[f64]) -> f64 {
 #[inline]
 pub fn tip_velocity(l: f64, q: &[f64], w: &[f64]) -> f64 {
     let n = q.len() - 1;
-    let s: f64 = (1..=n).map(|k| libm::cos(q[k]) * w[k]).sum();
+    let s: f64 = (1..=n).map(|k| sincos(q[k]).1 * w[k]).sum();
     w[0] + l * s
 }
 
@@ -120,7 +128,7 @@ pub fn tip_acceleration(l: f64, q: &[f64], w: &[f64], wd: &[f64]) -> f64 {
     let n = q.len() - 1;
     let s: f64 = (1..=n)
         .map(|k| {
-            let (sn, cs) = libm::sincos(q[k]);
+            let (sn, cs) = sincos(q[k]);
             cs * wd[k] - sn * w[k] * w[k]
         })
         .sum();
@@ -345,8 +353,10 @@ pub fn derivative_generic<S: JointMoments>(
         let om2 = om * om;
         // uᵀ(2 b − w): w = (0, wy)
         let u2bw = (-s) * (c(2.0) * bx) + co * (c(2.0) * by - wy);
-        let gk = (tau - c(half_l) * (u2bw - c(2.0 * l) * om2 * uae)) / d;
-        let (hx, hy) = (pux / d, puy / d);
+        // one division per link (its latency is on the recursion's critical path)
+        let inv_d = c(1.0) / d;
+        let gk = (tau - c(half_l) * (u2bw - c(2.0 * l) * om2 * uae)) * inv_d;
+        let (hx, hy) = (pux * inv_d, puy * inv_d);
         work[base + 2] = hx;
         work[base + 3] = hy;
         work[base + 4] = gk;
@@ -508,7 +518,7 @@ pub fn energies_at(chain: &Chain, x: &[f64], loads: Loads) -> Energies {
     let (mut kinetic, mut gravity) = (0.0, 0.0);
     let (mut vx, mut vy, mut y) = (0.0, w[0], q[0]);
     for k in 1..=n {
-        let (s, c) = libm::sincos(q[k]);
+        let (s, c) = sincos(q[k]);
         let (gx, gy) = (vx - 0.5 * l * w[k] * s, vy + 0.5 * l * w[k] * c);
         kinetic += 0.5 * (m * (gx * gx + gy * gy) + j * w[k] * w[k]);
         gravity += m * g * (y + 0.5 * l * s);
@@ -588,7 +598,7 @@ pub fn horizontal(l: f64, q: &[f64]) -> (Vec<f64>, f64) {
     let mut xs = Vec::with_capacity(q.len() - 1);
     let mut x = 0.0;
     for &t in &q[1..] {
-        let c = libm::cos(t);
+        let c = sincos(t).1;
         xs.push(x + 0.5 * l * c);
         x += l * c;
     }

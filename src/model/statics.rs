@@ -209,7 +209,7 @@ pub fn exact_potential(chain: &Chain, q: &[f64], loads: Loads) -> f64 {
     let mut v = chain.ground_springs().potential(q[0], q[1], loads);
     v += (n as f64 * m * g + loads.t_r) * q[0];
     for (k, &theta) in q.iter().enumerate().skip(1) {
-        v += l * libm::sin(theta) * load_beyond(chain, k, loads);
+        v += l * libm::sincos(theta).0 * load_beyond(chain, k, loads);
     }
     for i in 0..n - 1 {
         let alpha = q[i + 2] - q[i + 1];
