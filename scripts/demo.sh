@@ -32,6 +32,8 @@ cargo run --release --bin sstruct-fmu -- --fmi 3
 [[ -f fmu/sstruct-fmi3.fmu ]] || { echo "the packager wrote no fmu/sstruct-fmi3.fmu" >&2; exit 1; }
 step "the paper through FMPy (demo/paper.py)"
 .venv/bin/python demo/paper.py --fmu fmu/sstruct.fmu --out out "$@"
+step "the Fig. 10 rig in both kinematics (demo/exact.py; out/fig10_exact.png)"
+.venv/bin/python demo/exact.py --fmu fmu/sstruct.fmu --out out
 step "a short collision study (python -m sstruct_study; out/study)"
 .venv/bin/python -m sstruct_study study --fmu fmu/sstruct.fmu --out out/study \
     --regions hand,upper_arm,chest,face --v-range 0.5,8 --n-speeds 6 --rtol 0.05
