@@ -16,6 +16,19 @@ from dataclasses import dataclass, field
 #: flagged, never silently used.
 THETA_VALID = 0.4
 
+#: The exact kinematics' bound (rad, the FMU's ``theta_limit`` with ``kinematics = exact``): a link
+#: beyond the vertical folds the structure back on itself; the FMU refuses such a state.
+THETA_FOLD = math.pi / 2
+
+#: The FMU's ``kinematics`` Enumeration: item name -> value.
+KINEMATICS = {"small_angle": 1, "exact": 2}
+
+
+def theta_limit(design) -> float:
+    """The largest max|theta| (rad) a result of ``design`` is trusted to: THETA_VALID for the
+    paper's small-angle kinematics, THETA_FOLD for the exact ones (issue 17)."""
+    return THETA_FOLD if design.param("kinematics", KINEMATICS["small_angle"]) == KINEMATICS["exact"] else THETA_VALID
+
 
 def positive(name: str, value: float) -> float:
     """``value`` as a float, refused by name unless finite and > 0."""
@@ -102,7 +115,7 @@ class CaseResult:
     """What one case gave. ``ok`` False means the case failed (``reason`` says why: the FMU
     refused the step, diverged, left the model's angle range, or never separated); the maxima are
     then those reached before the failure (NaN if unknown). ``valid`` is ``max |theta| <=
-    THETA_VALID``. ``trace`` maps output names (and ``time``) to lists when the case asked for it."""
+    theta_limit(design)`` (0.4 rad small-angle, pi/2 exact). ``trace`` maps output names (and ``time``) to lists when the case asked for it."""
 
     case: Case
     ok: bool
@@ -117,8 +130,8 @@ class CaseResult:
 
     @property
     def valid(self) -> bool:
-        """Whether every |theta_k| stayed within the small-angle bound THETA_VALID."""
-        return self.ok and self.theta_max <= THETA_VALID
+        """Whether every |theta_k| stayed within its kinematics' bound (:func:`theta_limit`)."""
+        return self.ok and self.theta_max <= theta_limit(self.case.design)
 
     def row(self) -> dict:
         """One flat table row (floats as they are, so a CSV round-trips them exactly)."""

@@ -45,6 +45,8 @@ def parser() -> argparse.ArgumentParser:
     _common(s)
     s.add_argument("--designs", default="s,rigid", help="comma-separated: s (S-structure, Table 1 preloads, the stops), rigid, s-nostops (default s,rigid)")
     s.add_argument("--preloads", default=None, help="also study an S-structure with these preloads M0[1..N-1], N m, comma-separated")
+    s.add_argument("--kinematics", default="small_angle", choices=["small_angle", "exact", "both"],
+                   help="the FMU's kinematics: small_angle (the paper's, default), exact (issue 17: no 0.4 rad bound, only fold-back at pi/2), or both side by side")
     s.add_argument("--traces", type=int, default=2, help="regions per design with a force-time trace (default 2)")
     o = sub.add_parser("optimize", help="preloads maximizing the smallest permissible speed over regions")
     _common(o)
@@ -118,9 +120,17 @@ def cmd_study(a) -> int:
     if a.preloads:
         m0 = [float(x) for x in a.preloads.split(",")]
         ds.append(D.s_structure(blob, m0, a.alpha_stop, a.k_stop, name="S-structure, preloads " + "/".join(f"{x:.3g}" for x in m0)))
+    kins = ["small_angle", "exact"] if a.kinematics == "both" else [a.kinematics]
+    base = ds
+    ds = [D.with_kinematics(d, k) for d in base for k in kins]
     with _runner(a) as runner:
         res = run_study(runner, blob, ds, regs, s, Path(a.out), n_traces=a.traces)
     print(res.table())
+    if len(kins) == 2:
+        from .report import kinematics_comparison
+
+        print()
+        print(kinematics_comparison(res.speeds, [d.name for d in base]))
     n_fail = sum(1 for r in res.sweep + res.bisection if not r.ok)
     print(f"\n{len(res.sweep) + len(res.bisection)} cases ({n_fail} failed, rows kept) in {res.seconds:.1f} s on {runner.name}; "
           f"N = {links(blob)}; designs: " + "; ".join(f"{d.name} (h_int {d.h_int:.3g} s)" for d in ds))

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 
-from .cases import Design, StaticCase, positive
+from .cases import KINEMATICS, Design, StaticCase, positive
 from .fmu import FmuBlob, links, loaded, release, start_values
 
 #: Joint stiffness of the rigid link (N m/rad): see the module's docstring.
@@ -72,6 +72,22 @@ def stop_params(n: int, alpha_stop: float | None, k_stop: float) -> tuple:
 
 #: How the FMU spells "no end stop" for alpha_stop[i] (docs/model.md): set from the FMU's start.
 NO_STOP = 0.0
+
+
+def kinematics_params(kinematics: str) -> tuple:
+    """The FMU parameter for ``kinematics`` (``small_angle``, the FMU's default, sets nothing, so
+    a small-angle design is exactly what it was before issue 17; ``exact`` sets the Enumeration)."""
+    if kinematics not in KINEMATICS:
+        raise ValueError(f"unknown kinematics {kinematics!r}; valid: {', '.join(KINEMATICS)}")
+    return () if kinematics == "small_angle" else (("kinematics", KINEMATICS[kinematics]),)
+
+
+def with_kinematics(design: Design, kinematics: str) -> Design:
+    """``design`` in ``kinematics``; an exact design's name gains " [exact]"."""
+    extra = kinematics_params(kinematics)
+    if not extra:
+        return design
+    return Design(design.name + " [exact]", design.params + extra, design.h_int)
 
 
 def s_structure(blob: FmuBlob, preloads=None, alpha_stop: float | None = ALPHA_STOP, k_stop: float = K_STOP, name: str = "S-structure") -> Design:

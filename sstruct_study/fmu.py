@@ -100,7 +100,7 @@ class _Loaded:
                 raise KeyError(f"the FMU has no parameter {name!r}")
             if v.type == "Boolean":
                 slave.setBoolean([v.valueReference], [bool(value)])
-            elif v.type == "Integer":
+            elif v.type in ("Integer", "Enumeration"):
                 slave.setInteger([v.valueReference], [int(value)])
             else:
                 slave.setReal([v.valueReference], [float(value)])

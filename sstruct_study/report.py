@@ -74,9 +74,42 @@ def speed_table(speeds: list[SpeedResult], designs: list[str]) -> str:
         lines.append(f"{r.label[:28]:<28} {ft:>8} {iso:>9} " + " ".join(cols))
     lines.append(
         f"v_perm in m/s (largest speed a simulation kept below F_T; bracket width rtol), θ = max|theta| [rad] there; "
-        f"'!' = max|theta| > {THETA_VALID} rad (small-angle bound): not trustworthy; 'F' = bounded by a failed case "
+        f"'!' = max|theta| beyond its kinematics' bound ({THETA_VALID} rad small-angle, pi/2 exact): not trustworthy; 'F' = bounded by a failed case "
         f"(diverged / beyond the angle range); ISO rigid = F_T/sqrt(m_H K)."
     )
+    return "\n".join(lines)
+
+
+def kinematics_comparison(speeds: list[SpeedResult], designs: list[str]) -> str:
+    """The permissible speeds of each design in both kinematics side by side, per region, and
+    where the small-angle study was wrong: its speed relative to the exact one, and whether its
+    result was trusted (within 0.4 rad) or flagged."""
+    cell = {(sr.design, sr.region.name): sr for sr in speeds}
+    regions = []
+    for sr in speeds:
+        if sr.region not in regions:
+            regions.append(sr.region)
+    head = f"{'design':<24} {'region':<24} {'small_angle':>16} {'exact':>16} {'small/exact':>11}  verdict"
+    lines = [head, "-" * len(head)]
+    for d in designs:
+        for r in regions:
+            a, b = cell.get((d, r.name)), cell.get((d + " [exact]", r.name))
+            if a is None or b is None or a.status == "not permitted":
+                continue
+            ratio = a.v_perm / b.v_perm if a.status == b.status == "ok" else math.nan
+            if not a.valid and b.valid:
+                verdict = "small-angle flagged invalid; exact valid"
+            elif not b.valid:
+                verdict = "invalid in both" if not a.valid else "exact invalid"
+            elif math.isfinite(ratio) and abs(ratio - 1.0) > 0.02:
+                verdict = f"small-angle {'over' if ratio > 1 else 'under'}states by {abs(ratio - 1) * 100:.1f} %"
+            else:
+                verdict = "agree (within 2 %)"
+            fa = fmt_speed(a) + ("" if a.valid else " !")
+            fb = fmt_speed(b) + ("" if b.valid else " !")
+            rt = f"{ratio:.3f}" if math.isfinite(ratio) else "-"
+            lines.append(f"{d[:24]:<24} {r.label[:24]:<24} {fa:>16} {fb:>16} {rt:>11}  {verdict}")
+    lines.append("v_perm in m/s; '!' = beyond its kinematics' bound (0.4 rad small-angle, pi/2 exact).")
     return "\n".join(lines)
 
 

@@ -220,3 +220,22 @@ def test_results_beyond_the_small_angle_bound_are_flagged_everywhere(blob, tmp_p
     assert not res.speeds[0].valid
     for f in ("force_vs_speed.png", "permissible_speed.png"):
         assert (tmp_path / f).stat().st_size > 10_000
+
+
+def test_exact_kinematics_trust_a_case_past_the_small_angle_bound(blob):
+    """--kinematics exact (issue 17): the S-structure without stops hit by the hand at 2 m/s
+    bends past 0.4 rad (≈ 0.52 rad); the small-angle case is flagged invalid, the same case in the exact kinematics is
+    valid (its bound is the fold-back at pi/2, the FMU's theta_limit there), and its peak force
+    is its own (the exact chain's, not the small-angle one's)."""
+    from sstruct_study.cases import THETA_FOLD, theta_limit
+
+    nostops = D.s_structure(blob, None, None, D.K_STOP, name="no stops")
+    exact = D.with_kinematics(nostops, "exact")
+    assert exact.param("kinematics") == 2 and theta_limit(exact) == THETA_FOLD
+    assert D.with_kinematics(nostops, "small_angle") == nostops
+    hand = region("hand")
+    small_res, exact_res = (run_case(blob, make_case(d, hand, 2.0, Settings(horizon=1.0), "t")) for d in (nostops, exact))
+    assert small_res.ok and exact_res.ok, (small_res.reason, exact_res.reason)
+    assert small_res.theta_max > THETA_VALID and not small_res.valid
+    assert THETA_VALID < exact_res.theta_max < THETA_FOLD and exact_res.valid
+    assert exact_res.F_c_max != small_res.F_c_max
