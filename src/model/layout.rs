@@ -8,6 +8,13 @@
 //! (m, m/s, [`super::contact`]), and the running maxima of the contact force (N), of
 //! `|theta_k|` and of `|alpha_i|` (rad), which have zero derivative and are raised by the
 //! observer [`super::maxima`] after every accepted step.
+//!
+//! **`kinematics = exact`** ([`super::exact`], issue 17) keeps this layout and its length: the
+//! position slots `p_0 … p_N` hold its generalized coordinates `(y_l, theta_1 … theta_N)` — the
+//! clamp node's height (m) and the absolute link angles (rad) — and `v_0 … v_N` their rates
+//! (m/s, rad/s). Angles rather than exact node heights: they are a global chart (heights
+//! degenerate where a link turns vertical) and the clamp's springs act on two of them directly.
+//! Blocks appended after `alpha_max` (the robot of issue 18) are untouched by this choice.
 
 /// Positions of the blocks of the state vector for `n` links.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
