@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="sstruct" guid="{14c63d2e-feee-2d74-8d10-5727b41b5ff0}" description="Preloaded 6-link compliant S-structure for cobots (paper Section 3.1, Eq. 1-15): 6 rigid links in series, 5 preloaded joints (joint 1 at the grounded left end), small-angle planar bending dynamics integrated with fixed-step RK4. Inputs: tip force T_r (positive pushes the tip down) and tip torque M_r (positive turns the last link clockwise); the robot&apos;s motion y_base, theta_base moving the clamp. Optional: a human body region hitting the tip (ISO/TS 15066 Annex A, parameter contact), joint end stops (alpha_stop). y up, angles counter-clockwise positive, SI units." author="sstruct developers" version="0.1.0" copyright="Copyright (c) the sstruct developers" license="MIT" generationTool="sstruct-fmu 0.1.0 (quick-xml)" variableNamingConvention="structured" numberOfEventIndicators="10">
+<fmiModelDescription fmiVersion="2.0" modelName="sstruct" guid="{283aca32-a882-57bb-5d15-c18fcc99b507}" description="Preloaded 6-link compliant S-structure for cobots (paper Section 3.1, Eq. 1-15): 6 rigid links in series, 5 preloaded joints (joint 1 at the grounded left end), small-angle planar bending dynamics integrated with fixed-step RK4. Inputs: tip force T_r (positive pushes the tip down) and tip torque M_r (positive turns the last link clockwise); the robot&apos;s motion y_base, theta_base moving the clamp. Optional: a human body region hitting the tip (ISO/TS 15066 Annex A, parameter contact), joint end stops (alpha_stop). y up, angles counter-clockwise positive, SI units." author="sstruct developers" version="0.1.0" copyright="Copyright (c) the sstruct developers" license="MIT" generationTool="sstruct-fmu 0.1.0 (quick-xml)" variableNamingConvention="structured" numberOfEventIndicators="10">
   <ModelExchange modelIdentifier="sstruct" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="sstruct" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -115,6 +115,12 @@
     </SimpleType>
     <SimpleType name="Ratio">
       <Real quantity="Ratio" unit="1"/>
+    </SimpleType>
+    <SimpleType name="Kinematics">
+      <Enumeration>
+        <Item name="small_angle" value="1" description="The paper&apos;s small-angle model (Eq. 6, 12): node heights, a constant mass matrix"/>
+        <Item name="exact" value="2" description="A geometrically exact planar chain of rigid links, O(N) articulated-body dynamics"/>
+      </Enumeration>
     </SimpleType>
   </TypeDefinitions>
   <LogCategories>
@@ -686,6 +692,33 @@
     <ScalarVariable name="der(t_clock)" valueReference="186" description="Rate of the robot&apos;s clock: 1 with the robot on, else 0" causality="local" variability="continuous" initial="calculated">
       <Real declaredType="Ratio" unit="1" derivative="175"/>
     </ScalarVariable>
+    <ScalarVariable name="kinematics" valueReference="187" description="Kinematics of the chain: small_angle (1, the paper&apos;s linearised model, Eq. 6 and 12; valid to theta_valid = 0.4 rad) or exact (2, a planar chain of rigid links with exact kinematics, both directions, O(N) articulated-body dynamics; valid while no link folds back, |theta| &lt; pi/2). In exact the continuous states p[0] = y_l (m), p[k] = theta[k] (rad) and v[k] their rates" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Kinematics" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[1]" valueReference="188" description="Horizontal position of the barycenter of link 1 from the clamp: exact in kinematics = exact, the straight beam&apos;s (i - 1/2) l in small_angle" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[2]" valueReference="189" description="Horizontal position of the barycenter of link 2 from the clamp: exact in kinematics = exact, the straight beam&apos;s (i - 1/2) l in small_angle" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[3]" valueReference="190" description="Horizontal position of the barycenter of link 3 from the clamp: exact in kinematics = exact, the straight beam&apos;s (i - 1/2) l in small_angle" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[4]" valueReference="191" description="Horizontal position of the barycenter of link 4 from the clamp: exact in kinematics = exact, the straight beam&apos;s (i - 1/2) l in small_angle" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[5]" valueReference="192" description="Horizontal position of the barycenter of link 5 from the clamp: exact in kinematics = exact, the straight beam&apos;s (i - 1/2) l in small_angle" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x[6]" valueReference="193" description="Horizontal position of the barycenter of link 6 from the clamp: exact in kinematics = exact, the straight beam&apos;s (i - 1/2) l in small_angle" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x_tip" valueReference="194" description="Horizontal position of the tip from the clamp: exact in kinematics = exact (N l for a straight beam), N l in small_angle" causality="output" variability="continuous" initial="calculated">
+      <Real declaredType="Length" unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_limit" valueReference="195" description="Largest |theta| the kinematics in use are trusted to: theta_valid (0.4 rad) in small_angle, pi/2 in exact (a link beyond the vertical folds the structure back and is refused). Compare with theta_max" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real declaredType="Angle" unit="rad"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -703,11 +736,11 @@
       <Unknown index="63" dependencies="129 130 131"/>
       <Unknown index="64" dependencies="130 131 132"/>
       <Unknown index="65" dependencies="126 127"/>
-      <Unknown index="66" dependencies="127 128"/>
-      <Unknown index="67" dependencies="128 129"/>
-      <Unknown index="68" dependencies="129 130"/>
-      <Unknown index="69" dependencies="130 131"/>
-      <Unknown index="70" dependencies="131 132"/>
+      <Unknown index="66" dependencies="126 127 128"/>
+      <Unknown index="67" dependencies="126 127 128 129"/>
+      <Unknown index="68" dependencies="126 127 128 129 130"/>
+      <Unknown index="69" dependencies="126 127 128 129 130 131"/>
+      <Unknown index="70" dependencies="126 127 128 129 130 131 132"/>
       <Unknown index="71" dependencies="126 127"/>
       <Unknown index="72" dependencies="126 127 128"/>
       <Unknown index="73" dependencies="126 127 128 129"/>
@@ -719,32 +752,32 @@
       <Unknown index="79" dependencies="128 129 130"/>
       <Unknown index="80" dependencies="129 130 131"/>
       <Unknown index="81" dependencies="130 131 132"/>
-      <Unknown index="82" dependencies="132"/>
-      <Unknown index="83" dependencies="139"/>
+      <Unknown index="82" dependencies="126 127 128 129 130 131 132"/>
+      <Unknown index="83" dependencies="127 128 129 130 131 132 133 134 135 136 137 138 139"/>
       <Unknown index="84" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139 170"/>
       <Unknown index="85" dependencies="131 132"/>
       <Unknown index="86" dependencies="138 139"/>
-      <Unknown index="87" dependencies="89 90 132 139"/>
-      <Unknown index="88" dependencies="89 132"/>
+      <Unknown index="87" dependencies="89 90 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="88" dependencies="89 126 127 128 129 130 131 132"/>
       <Unknown index="89" dependencies="89"/>
       <Unknown index="90" dependencies="90"/>
       <Unknown index="91" dependencies="126 127 128 129 130 131 132"/>
       <Unknown index="92" dependencies="126 127 128 129 130 131 132"/>
-      <Unknown index="93" dependencies="90 119 133 134 135 136 137 138 139 171"/>
+      <Unknown index="93" dependencies="90 119 127 128 129 130 131 132 133 134 135 136 137 138 139 171"/>
       <Unknown index="94" dependencies="89 102 103 118 126 127 128 129 130 131 132 170"/>
       <Unknown index="95" dependencies="95"/>
       <Unknown index="96" dependencies="96"/>
       <Unknown index="97" dependencies="126 127 128 129 130 131 132"/>
       <Unknown index="98" dependencies="102 103 126 127 170"/>
       <Unknown index="99" dependencies="126 127 128 129 130 131 132"/>
-      <Unknown index="100" dependencies="89 132"/>
+      <Unknown index="100" dependencies="89 126 127 128 129 130 131 132"/>
       <Unknown index="101" dependencies="89 90 95 96 102 103 118 119 126 127 128 129 130 131 132 133 134 135 136 137 138 139 170 171 172"/>
       <Unknown index="115" dependencies="102 126 170"/>
       <Unknown index="116" dependencies="103 126 127"/>
-      <Unknown index="117" dependencies="118 132"/>
+      <Unknown index="117" dependencies="118 126 127 128 129 130 131 132"/>
       <Unknown index="118" dependencies="118"/>
       <Unknown index="119" dependencies="119"/>
-      <Unknown index="120" dependencies="118 119 132"/>
+      <Unknown index="120" dependencies="118 119 126 127 128 129 130 131 132"/>
       <Unknown index="121" dependencies=""/>
       <Unknown index="122" dependencies=""/>
       <Unknown index="123" dependencies=""/>
@@ -757,7 +790,14 @@
       <Unknown index="178" dependencies="174 175"/>
       <Unknown index="179" dependencies=""/>
       <Unknown index="180" dependencies="170"/>
-      <Unknown index="181" dependencies="118 132"/>
+      <Unknown index="181" dependencies="118 126 127 128 129 130 131 132"/>
+      <Unknown index="189" dependencies="127"/>
+      <Unknown index="190" dependencies="127 128"/>
+      <Unknown index="191" dependencies="127 128 129"/>
+      <Unknown index="192" dependencies="127 128 129 130"/>
+      <Unknown index="193" dependencies="127 128 129 130 131"/>
+      <Unknown index="194" dependencies="127 128 129 130 131 132"/>
+      <Unknown index="195" dependencies="127 128 129 130 131 132"/>
     </Outputs>
     <Derivatives>
       <Unknown index="140" dependencies="133"/>
@@ -775,11 +815,11 @@
       <Unknown index="152" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139 170"/>
       <Unknown index="153" dependencies="51 52 89 90 102 103 118 126 127 128 129 130 131 132 133 134 135 136 137 138 139 170"/>
       <Unknown index="154" dependencies="90"/>
-      <Unknown index="155" dependencies="89 90 132 139"/>
-      <Unknown index="156" dependencies="89 90 132 133 134 135 136 137 138 139"/>
-      <Unknown index="157" dependencies="51 52 138 139"/>
+      <Unknown index="155" dependencies="89 90 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="156" dependencies="89 90 126 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
+      <Unknown index="157" dependencies="51 52 127 128 129 130 131 132 133 134 135 136 137 138 139"/>
       <Unknown index="158" dependencies="119"/>
-      <Unknown index="159" dependencies="118 132"/>
+      <Unknown index="159" dependencies="118 126 127 128 129 130 131 132"/>
       <Unknown index="182" dependencies="171"/>
       <Unknown index="183" dependencies="102 126 170 171 173"/>
       <Unknown index="184" dependencies="171 173"/>
@@ -909,6 +949,14 @@
       <Unknown index="185"/>
       <Unknown index="186"/>
       <Unknown index="187"/>
+      <Unknown index="189"/>
+      <Unknown index="190"/>
+      <Unknown index="191"/>
+      <Unknown index="192"/>
+      <Unknown index="193"/>
+      <Unknown index="194"/>
+      <Unknown index="195"/>
+      <Unknown index="196"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

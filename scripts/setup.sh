@@ -30,7 +30,16 @@ fi
 if [[ ! -f $STAMP ]] || [[ $(cat "$STAMP") != "$want" ]]; then
     echo "setup: installing requirements.txt into $VENV"
     $VENV/bin/python -m pip install --disable-pip-version-check -q -r requirements.txt
-    $VENV/bin/python -c 'import fmpy, numpy, matplotlib, pytest, dask, distributed, scipy, fmu_manipulation_toolbox; print("setup: FMPy", fmpy.__version__, "numpy", numpy.__version__, "matplotlib", matplotlib.__version__, "pytest", pytest.__version__, "dask", dask.__version__, "scipy", scipy.__version__)'
+    check='import fmpy, numpy, matplotlib, pytest, dask, distributed, scipy, fmu_manipulation_toolbox, pinocchio; print("setup: FMPy", fmpy.__version__, "numpy", numpy.__version__, "matplotlib", matplotlib.__version__, "pytest", pytest.__version__, "dask", dask.__version__, "scipy", scipy.__version__, "pinocchio", pinocchio.__version__)'
+    if ! $VENV/bin/python -c "$check"; then
+        # Seen once on a fresh machine: pinocchio (a cmeel wheel, found through cmeel.pth)
+        # not importable right after the first install, importable after a second, no-op
+        # install. Say what the interpreter saw, install again, and fail if it still fails.
+        echo "setup: the import check failed; sys.path was:" >&2
+        $VENV/bin/python -c 'import sys; print(*sys.path, sep="\n")' >&2
+        $VENV/bin/python -m pip install --disable-pip-version-check -q -r requirements.txt
+        $VENV/bin/python -c "$check"
+    fi
     echo "$want" > "$STAMP"
 else
     echo "setup: $VENV is up to date with requirements.txt"

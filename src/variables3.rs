@@ -66,6 +66,8 @@ pub enum Type3 {
     UInt64,
     /// `fmi3Boolean`.
     Boolean,
+    /// An Enumeration (`kinematics`), accessed through `fmi3Get/SetInt64`.
+    Enumeration,
 }
 
 impl Type3 {
@@ -76,6 +78,7 @@ impl Type3 {
             Type3::Int32 => "Int32",
             Type3::UInt64 => "UInt64",
             Type3::Boolean => "Boolean",
+            Type3::Enumeration => "Enumeration",
         }
     }
 }
@@ -197,6 +200,7 @@ impl Variable3 {
         match self.family().map(|f| f.ty) {
             Some(VarType::Real) => Type3::Float64,
             Some(VarType::Integer) => Type3::Int32,
+            Some(VarType::Enumeration) => Type3::Enumeration,
             _ => Type3::Boolean,
         }
     }
@@ -476,12 +480,13 @@ mod tests {
         assert!(deps.iter().all(|&(k, vr, e)| vr == p && e <= k + 1));
         // 5e7 pairs at N = 10^4: refused, not allocated
         assert!(output_dependencies(&y_exact, 10_000).is_err());
-        // a_tip: the four inputs, every node height and velocity, y_m, v_m and y_H
+        // a_tip: the four inputs, every node height and velocity, y_m, v_m, y_H and the robot's
+        // y_R (the clamp's springs pull toward it)
         let a_tip = by_vr(vr_of(Var::ATip)).unwrap();
         let n = 100_000;
         assert_eq!(
             output_dependencies(&a_tip, n).unwrap().len(),
-            4 + 2 * (n + 1) + 3
+            4 + 2 * (n + 1) + 4
         );
     }
 

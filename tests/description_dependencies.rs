@@ -53,28 +53,36 @@ fn unknowns(n: usize) -> Vec<(String, Vec<String>)> {
 
 #[test]
 fn unknowns_change_with_an_input_or_a_state_exactly_when_they_declare_it() {
-    // (N, impactor, body region with an end stop on every joint, robot, time of the check)
+    // (N, impactor, body region with an end stop on every joint, robot, time of the check,
+    // kinematics: 1 small_angle, 2 exact)
     let configs = [
         // the short beam settles fast: check it while it still moves
-        (2, false, false, false, 0.05),
-        (6, false, false, false, 0.3),
+        (2, false, false, false, 0.05, 1.0),
+        (6, false, false, false, 0.3, 1.0),
         // the cable taut (from 0.225 s until the mass rebounds)
-        (6, true, false, false, 0.25),
+        (6, true, false, false, 0.25, 1.0),
         // in contact from about 0.1 s (gap 1 mm at 0.01 m/s) until the body rebounds
-        (6, false, true, false, 0.12),
+        (6, false, true, false, 0.12, 1.0),
         // the robot (issue 18) at 0.25 m/s: in contact from 4 ms, the yield detected a few
         // ms later, braking from 5 ms after that for 50 ms; checked while it brakes
-        (6, false, true, true, 0.03),
-        (12, false, false, false, 0.3),
+        (6, false, true, true, 0.03, 1.0),
+        (12, false, false, false, 0.3, 1.0),
+        // the exact chain (issue 17), whose tip reads every state: the XML declares the union
+        // of both kinematics' dependencies
+        (6, false, false, false, 0.3, 2.0),
+        (6, true, false, false, 0.25, 2.0),
+        (6, false, true, false, 0.12, 2.0),
+        (6, false, true, true, 0.03, 2.0),
     ];
-    // (unknown, state) pairs seen to act at N = 6, over its three configurations
+    // (unknown, state) pairs seen to act at N = 6, over its configurations
     let mut seen: HashSet<(String, String)> = HashSet::new();
     // the unknowns of the robot (issue 18), constant with it off, and the inputs seen to act
     // on them
     let robot_only = ["der(v_R_now)"];
     let mut seen_inputs: HashSet<(String, String)> = HashSet::new();
-    for (n, impactor, contact, robot, t_check) in configs {
+    for (n, impactor, contact, robot, t_check, kinematics) in configs {
         let mut inst = Instance::new(n).unwrap();
+        inst.set_by_name("kinematics", kinematics).unwrap();
         if impactor {
             inst.set_by_name("impactor", 1.0).unwrap();
         }
@@ -213,20 +221,23 @@ fn unknowns_change_with_an_input_or_a_state_exactly_when_they_declare_it() {
     // the cable pulls and -k_d e de/dt only while its force is clipped at 0 (the drop mass
     // rebounding faster than the cable relaxes), a regime this run never enters
     // Likewise the robot's terms that act only once it has stopped (the run checks it while
-    // it brakes): F_c_end
-    let only_when_clipped = [
+    // it brakes): F_c_end, which reads the tip (every p in the exact chain) and y_H; and the
+    // exact chain's y_l = p[0], which enters der(E_diss) through e alone
+    let only_when_clipped: Vec<String> = [
         "der(E_diss) on p[6]",
         "der(E_diss) on y_m",
-        "F_c_end on p[6]",
+        "der(E_diss) on p[0]",
         "F_c_end on y_H",
-    ];
+    ]
+    .into_iter()
+    .map(String::from)
+    .chain((0..=6).map(|k| format!("F_c_end on p[{k}]")))
+    .collect();
     let mut unseen = Vec::new();
     for (name, deps) in unknowns(6) {
         for d in deps.iter().filter(|d| state_names(6).contains(d)) {
             let pair = format!("{name} on {d}");
-            if !seen.contains(&(name.clone(), d.clone()))
-                && !only_when_clipped.contains(&pair.as_str())
-            {
+            if !seen.contains(&(name.clone(), d.clone())) && !only_when_clipped.contains(&pair) {
                 unseen.push(pair);
             }
         }

@@ -670,9 +670,9 @@ impl World {
                     .filter(|v| v.family().is_some_and(|f| f.causality == Causality::Input))
                     .count();
                 // a_tip: every input, and (Model Exchange's knowns) every node height and
-                // velocity, y_m, v_m and y_H of the instance's N
+                // velocity, y_m, v_m, y_H and the robot's y_R of the instance's N
                 let n = self.model.as_ref().map_or(6, |m| m.n as usize);
-                assert_eq!(count, inputs + 2 * (n + 1) + 3);
+                assert_eq!(count, inputs + 2 * (n + 1) + 4);
                 let (mut e, mut ind, mut ei, mut kinds) = (
                     vec![9; count],
                     vec![0; count],

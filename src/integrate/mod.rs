@@ -207,15 +207,18 @@ impl Simulation {
         let lay = chain.layout();
         let p = if params.init_static {
             statics::equilibrium(&chain, loads, None)?.p
+        } else if chain.is_exact() {
+            crate::model::exact::coordinates_from_q(&params.q_start)
         } else {
             crate::model::dense::nodes_from_q(&params.q_start, params.l)
         };
         let mut x = vec![0.0; lay.dim()];
         x[..=n].copy_from_slice(&p);
-        x[lay.y_m()] = p[n] - params.l_d + params.drop_height;
+        let y_tip = chain.tip(&x).0;
+        x[lay.y_m()] = y_tip - params.l_d + params.drop_height;
         // the body region starts d_H above the tip, approaching at v_H (at rest when off, and
         // when backed by a wall)
-        x[lay.y_h()] = p[n] + params.d_h;
+        x[lay.y_h()] = y_tip + params.d_h;
         x[lay.v_h()] = if params.contact && !chain.clamped() {
             -params.v_h
         } else {
@@ -223,8 +226,10 @@ impl Simulation {
         };
         if params.robot {
             // the robot and the link move together at v_R (issue 18), the joints at their
-            // equilibrium; the sensors' reference is this state
-            x[lay.v()..lay.v() + n + 1]
+            // equilibrium: every node at v_R in the small-angle chain, the clamp node at v_R
+            // and the links not turning in the exact one; the sensors' reference is this state
+            let translating = if chain.is_exact() { 1 } else { n + 1 };
+            x[lay.v()..lay.v() + translating]
                 .iter_mut()
                 .for_each(|v| *v = params.v_r);
             x[lay.v_r()] = params.v_r;
@@ -232,9 +237,7 @@ impl Simulation {
             x[lay.t_r()] = t_start;
             chain.set_reference(crate::model::robot::Reference {
                 f_hold: chain.base_reaction(&x, loads).0,
-                alpha0: (1..n)
-                    .map(|i| (p[i + 1] - 2.0 * p[i] + p[i - 1]) / params.l)
-                    .collect(),
+                alpha0: (0..n - 1).map(|i| chain.alpha(&x, i)).collect(),
             });
         }
         maxima::update(&chain, &mut x);
@@ -478,6 +481,23 @@ impl Simulation {
         let n = self.params.n;
         let l = self.params.l;
         let p = &self.x[..=n];
+        if self.chain.is_exact() {
+            // the exact chain: only a fold-back is refused, a link beyond the vertical at any
+            // substep (the running maximum of |theta_k| follows every substep)
+            let theta_max = self.x[self.chain.layout().theta_max()];
+            if theta_max >= crate::model::exact::FOLD_BACK || theta_max.is_nan() {
+                let k = (1..=n)
+                    .max_by(|&a, &b| p[a].abs().total_cmp(&p[b].abs()))
+                    .unwrap_or(1);
+                return Some(format!(
+                    "the chain folded back: |theta| reached {theta_max:.4} rad, beyond pi/2 \
+                     (link {k} now at {:.4} rad); kinematics = exact refuses a link beyond the \
+                     vertical",
+                    p[k]
+                ));
+            }
+            return None;
+        }
         let mut theta_prev = 0.0;
         for k in 1..=n {
             let theta = (p[k] - p[k - 1]) / l;

@@ -25,8 +25,9 @@
 //! the integrators use ([`super::rhs`]).
 
 use super::cable::{Cable, CableRegime};
+use super::exact;
 use super::joint::{JointLaw, Joints};
-use super::params::{ParamError, Params};
+use super::params::{Kinematics, ParamError, Params};
 use super::robot::{Reference, Robot, RobotRegime, RobotState};
 use super::tridiag::MassSolver;
 
@@ -70,6 +71,9 @@ pub struct Chain {
     /// The robot at the clamp (issue 18), and what its sensors compare with.
     robot: Option<Robot>,
     reference: Reference,
+    /// The kinematics (issue 17): the paper's small-angle chain, or the exact one
+    /// ([`super::exact`]), whose state slots `x[0..=N]` hold `(y_l, theta_1 … theta_N)`.
+    kinematics: Kinematics,
 }
 
 impl Chain {
@@ -142,6 +146,7 @@ impl Chain {
                 f_hold: 0.0,
                 alpha0: vec![0.0; n - 1],
             },
+            kinematics: p.kinematics,
         })
     }
 
@@ -219,6 +224,63 @@ impl Chain {
         self.n
     }
 
+    /// The kinematics in use.
+    pub fn kinematics(&self) -> Kinematics {
+        self.kinematics
+    }
+
+    /// Whether the chain is the exact one ([`super::exact`]).
+    #[inline(always)]
+    pub fn is_exact(&self) -> bool {
+        self.kinematics == Kinematics::Exact
+    }
+
+    /// The tip's height and vertical velocity `(y_tip, v_tip)` (m, m/s) at state `x`: the last
+    /// node's in the small-angle chain, `y_l + l Σ sin theta_k` and its rate in the exact one.
+    #[inline(always)]
+    pub fn tip(&self, x: &[f64]) -> (f64, f64) {
+        let (n, v) = (self.n, self.layout().v());
+        if self.is_exact() {
+            let (q, w) = (&x[..=n], &x[v..=v + n]);
+            (
+                exact::tip_height(self.l, q),
+                exact::tip_velocity(self.l, q, w),
+            )
+        } else {
+            (x[n], x[v + n])
+        }
+    }
+
+    /// The tip's vertical acceleration (m/s²) at state `x` whose time derivative is `dx`.
+    pub fn tip_acceleration(&self, x: &[f64], dx: &[f64]) -> f64 {
+        let (n, v) = (self.n, self.layout().v());
+        if self.is_exact() {
+            exact::tip_acceleration(self.l, &x[..=n], &x[v..=v + n], &dx[v..=v + n])
+        } else {
+            dx[v + n]
+        }
+    }
+
+    /// The first link's angle `theta_1` (rad) at state `x`.
+    #[inline]
+    pub fn theta_1(&self, x: &[f64]) -> f64 {
+        if self.is_exact() {
+            x[1]
+        } else {
+            (x[1] - x[0]) * self.inv_l
+        }
+    }
+
+    /// The joints' laws, for the exact chain's kernel.
+    pub(crate) fn joints(&self) -> &Joints {
+        &self.joints
+    }
+
+    /// Link inertia `J` about its barycentre (kg m²).
+    pub fn j(&self) -> f64 {
+        self.j
+    }
+
     /// Layout of the state vector.
     pub fn layout(&self) -> Layout {
         Layout { n: self.n }
@@ -261,10 +323,15 @@ impl Chain {
         self.stops.stiffness(i, alpha)
     }
 
-    /// Joint angle `alpha_i` (rad) of joint `i` (0-based) at node heights `p` (Eq. 7).
+    /// Joint angle `alpha_i` (rad) of joint `i` (0-based) at node heights `p` (Eq. 7), or at
+    /// the exact chain's angles, `theta_{i+2} − theta_{i+1}` (a rate for rates).
     #[inline(always)]
-    fn alpha(&self, p: &[f64], i: usize) -> f64 {
-        (p[i + 2] - 2.0 * p[i + 1] + p[i]) * self.inv_l
+    pub fn alpha(&self, p: &[f64], i: usize) -> f64 {
+        if self.is_exact() {
+            p[i + 2] - p[i + 1]
+        } else {
+            (p[i + 2] - 2.0 * p[i + 1] + p[i]) * self.inv_l
+        }
     }
 
     /// The model's switching functions, in order: the contact spring (if `contact` is on), then
@@ -280,9 +347,8 @@ impl Chain {
     /// Value of switching function `s` at state `x` (see [`Switch`]): `y_tip − y_H` (m) for
     /// the contact, `|alpha_i| − alpha_stop_i` (rad) for a stop.
     pub fn switching_value(&self, s: Switch, x: &[f64]) -> f64 {
-        let n = self.n;
         match s {
-            Switch::Contact => x[n] - x[self.layout().y_h()],
+            Switch::Contact => self.tip(x).0 - x[self.layout().y_h()],
             Switch::Stop(i) => self.stops.switching_value(i, self.alpha(x, i)),
         }
     }
@@ -468,14 +534,14 @@ impl Chain {
     /// `(F_base, M_base)` (N, N m; see [`Ground::reaction`]). At rest: `N m g + T_r` and the
     /// bending moment at the clamp.
     pub fn base_reaction(&self, x: &[f64], loads: Loads) -> (f64, f64) {
-        let theta_1 = (x[1] - x[0]) * self.inv_l;
-        self.ground.reaction(x[0], theta_1, self.anchored(x, loads))
+        self.ground
+            .reaction(x[0], self.theta_1(x), self.anchored(x, loads))
     }
 
     /// Contact force `F_c` (N, ≥ 0) at state `x`; 0 without the body region.
     pub fn contact_force(&self, x: &[f64]) -> f64 {
         match &self.contact {
-            Some(c) => c.force(x[self.n], x[self.layout().y_h()]),
+            Some(c) => c.force(self.tip(x).0, x[self.layout().y_h()]),
             None => 0.0,
         }
     }
@@ -555,7 +621,7 @@ impl Chain {
             None => CableRegime::Slack,
         };
         regimes.contact = match &self.contact {
-            Some(c) => c.regime(x[n], x[lay.y_h()]),
+            Some(c) => c.regime(self.tip(x).0, x[lay.y_h()]),
             None => false,
         };
         if self.stops.any() {
@@ -596,10 +662,11 @@ impl Chain {
             }
         };
         let (n, lay) = (self.n, self.layout());
+        let (y_tip, v_tip) = self.tip(x);
         if let Some(imp) = &self.impactor {
-            let e = x[n] - x[lay.y_m()] - imp.l_d;
-            let e_dot = x[lay.v() + n] - x[lay.v_m()];
-            let e_ddot = dx[lay.v() + n] - dx[lay.v_m()];
+            let e = y_tip - x[lay.y_m()] - imp.l_d;
+            let e_dot = v_tip - x[lay.v_m()];
+            let e_ddot = self.tip_acceleration(x, dx) - dx[lay.v_m()];
             let pull = imp.k_d * e + imp.c_d * e_dot;
             let pull_dot = imp.k_d * e_dot + imp.c_d * e_ddot;
             regimes.cable = if !side(e, e_dot) {
@@ -611,8 +678,8 @@ impl Chain {
             };
         }
         if self.contact.is_some() {
-            let delta = x[n] - x[lay.y_h()];
-            let delta_dot = x[lay.v() + n] - x[lay.v_h()];
+            let delta = y_tip - x[lay.y_h()];
+            let delta_dot = v_tip - x[lay.v_h()];
             regimes.contact = side(delta, delta_dot);
         }
         if self.stops.any() {
@@ -678,14 +745,15 @@ impl Chain {
     pub fn guards_under(&self, x: &[f64], loads: Loads, regimes: &Regimes, g: &mut [f64]) {
         let (n, lay) = (self.n, self.layout());
         let mut at = 0;
+        let (y_tip, v_tip) = self.tip(x);
         if let Some(imp) = &self.impactor {
-            let e = x[n] - x[lay.y_m()] - imp.l_d;
-            let e_dot = x[lay.v() + n] - x[lay.v_m()];
+            let e = y_tip - x[lay.y_m()] - imp.l_d;
+            let e_dot = v_tip - x[lay.v_m()];
             g[..2].copy_from_slice(&imp.guards(regimes.cable, e, e_dot));
             at = 2;
         }
         if let Some(c) = &self.contact {
-            g[at] = c.guard(regimes.contact, x[n], x[lay.y_h()]);
+            g[at] = c.guard(regimes.contact, y_tip, x[lay.y_h()]);
             at += 1;
         }
         if self.stops.any() {
@@ -731,13 +799,14 @@ impl Chain {
             let margin = self.detection_margin(x, loads);
             z[n + 2..n + 4].copy_from_slice(&r.guards(regimes.robot, &self.robot_state(x), margin));
         }
+        let (y_tip, v_tip) = self.tip(x);
         if let Some(imp) = &self.impactor {
-            let e = x[n] - x[lay.y_m()] - imp.l_d;
-            let e_dot = x[lay.v() + n] - x[lay.v_m()];
+            let e = y_tip - x[lay.y_m()] - imp.l_d;
+            let e_dot = v_tip - x[lay.v_m()];
             z[..2].copy_from_slice(&imp.guards(regimes.cable, e, e_dot));
         }
         if let Some(c) = &self.contact {
-            z[2] = c.guard(regimes.contact, x[n], x[lay.y_h()]);
+            z[2] = c.guard(regimes.contact, y_tip, x[lay.y_h()]);
         }
         if self.stops.any() {
             for i in 0..n - 1 {
@@ -757,6 +826,9 @@ impl Chain {
         dx: &mut [f64],
     ) {
         const { assert!(N <= SMALL_N_MAX, "a compiled copy only for small N") };
+        if self.is_exact() {
+            return exact::derivative(self, x, loads, regimes, dx);
+        }
         let n = if N == 0 { self.n } else { N };
         let lay = Layout { n };
         let (pv, ext) = x.split_at(lay.y_m());
@@ -826,18 +898,41 @@ impl Chain {
         dext[5] = dv_h;
         // the running maxima change only between steps (super::maxima, an observer)
         dext[6..9].iter_mut().for_each(|d| *d = 0.0);
-        // the robot (issue 18): pushed by F_base = −k_gnd_l (y_l − y_R − y_base)
+        self.robot_rates(x, loads_in, regimes, &mut dext[9..15]);
+    }
+
+    /// The robot block's rates `[dy_R, dv_R, dW_drive, dv_cmd, dc_R, dt_R]` at state `x` under
+    /// the inputs `loads` (the regimes frozen, or its sign tests when `None`) into `out`; zeros
+    /// without the robot. The robot is pushed by `F_base = −k_gnd_l (y_l − y_R − y_base)`, the
+    /// same in both kinematics (`x[0]` is `y_l` in both).
+    #[inline]
+    pub fn robot_rates(&self, x: &[f64], loads: Loads, regimes: Option<&Regimes>, out: &mut [f64]) {
         match &self.robot {
             Some(r) => {
                 let regime = match regimes {
-                    None => self.robot_regime(x, loads_in),
+                    None => self.robot_regime(x, loads),
                     Some(m) => m.robot,
                 };
-                let f_base = -self.ground.k_gnd_l * (p[0] - loads.y_base);
+                let anchor = self.anchored(x, loads).y_base;
+                let f_base = -self.ground.k_gnd_l * (x[0] - anchor);
                 let s = self.robot_state(x);
-                dext[9..15].copy_from_slice(&r.rates_in(regime, &s, f_base, self.reference.f_hold));
+                out.copy_from_slice(&r.rates_in(regime, &s, f_base, self.reference.f_hold));
             }
-            None => dext[9..15].iter_mut().for_each(|d| *d = 0.0),
+            None => out.iter_mut().for_each(|d| *d = 0.0),
+        }
+    }
+
+    /// The robot's share of the energies at state `x` under `loads` (J): its kinetic energy
+    /// while it moves, what its brakes took when it stopped, the drive's work so far; zeros
+    /// without the robot.
+    pub fn robot_energies(&self, x: &[f64], loads: Loads) -> (f64, f64, f64) {
+        match &self.robot {
+            Some(r) => {
+                let (ke, absorbed) =
+                    r.energies(self.robot_regime(x, loads).phase, &self.robot_state(x));
+                (ke, absorbed, x[self.layout().w_drive()])
+            }
+            None => (0.0, 0.0, 0.0),
         }
     }
 
@@ -857,7 +952,10 @@ impl Chain {
     pub fn cable(&self, x: &[f64]) -> Cable {
         let lay = self.layout();
         match &self.impactor {
-            Some(imp) => imp.cable(x[self.n], x[lay.v() + self.n], x[lay.y_m()], x[lay.v_m()]),
+            Some(imp) => {
+                let (y_tip, v_tip) = self.tip(x);
+                imp.cable(y_tip, v_tip, x[lay.y_m()], x[lay.v_m()])
+            }
             None => Cable::default(),
         }
     }
@@ -870,6 +968,9 @@ impl Chain {
     /// Energies at state `x` with the ground springs anchored at the base of `loads` (J): each
     /// law's own potential, summed.
     pub fn energies_at(&self, x: &[f64], loads: Loads) -> Energies {
+        if self.is_exact() {
+            return exact::energies_at(self, x, loads);
+        }
         let lay = self.layout();
         let n = self.n;
         let (p, v) = (&x[..=n], &x[lay.v()..lay.v() + n + 1]);
@@ -900,14 +1001,8 @@ impl Chain {
         };
         // the robot (issue 18): its kinetic energy while it moves, what its brakes took when it
         // stopped, the drive's work
-        let (mut brake, mut drive_work) = (0.0, 0.0);
-        if let Some(r) = &self.robot {
-            let (ke, absorbed) =
-                r.energies(self.robot_regime(x, loads).phase, &self.robot_state(x));
-            kinetic += ke;
-            brake = absorbed;
-            drive_work = x[lay.w_drive()];
-        }
+        let (robot_kinetic, brake, drive_work) = self.robot_energies(x, loads);
+        kinetic += robot_kinetic;
         let (contact_spring, contact_kinetic) = match &self.contact {
             Some(c) => {
                 let v_h = x[lay.v_h()];

@@ -28,6 +28,9 @@ pub fn directional_derivative(
     du: Loads,
     out: &mut [f64],
 ) {
+    if chain.is_exact() {
+        return super::exact::directional_derivative(chain, x, loads, regimes, dx, du, out);
+    }
     let n = chain.links();
     let lay = Layout { n };
     let inv_l = chain.inv_l();
@@ -126,22 +129,39 @@ pub fn directional_derivative(
     out_ext[6..9].iter_mut().for_each(|d| *d = 0.0);
     // the robot: [v_R, (F_drive − F_base)/m_R, F_drive v_R, ramp, clocks]; ramp and clocks
     // have constant rates
-    out_ext[9..15].iter_mut().for_each(|d| *d = 0.0);
+    let robot = robot_tangent(chain, x, regimes, &|i| dx[i], du.y_base);
+    out_ext[9..15].copy_from_slice(&robot);
+}
+
+/// The robot block's tangent `[δẏ_R, δv̇_R, δẆ_drive, 0, 0, 0]` at `x` in the state direction
+/// `dx` (by index) and the anchor input's `du_y_base` (m), regimes frozen; zeros without the
+/// robot or once stopped. The same in both kinematics: the robot sees the link only through
+/// `F_base = −k_gnd_l (y_l − y_R − y_base)` and `y_l` is `x[0]` in both.
+pub(crate) fn robot_tangent(
+    chain: &Chain,
+    x: &[f64],
+    regimes: &Regimes,
+    dx: &dyn Fn(usize) -> f64,
+    du_y_base: f64,
+) -> [f64; 6] {
+    let lay = chain.layout();
+    let mut out = [0.0; 6];
     if let Some(r) = chain.robot() {
         if regimes.robot.phase != Phase::Stopped {
             let s = chain.robot_state(x);
             let (k_gnd_l, _) = chain.ground();
-            let d_f_base = -k_gnd_l * (dp[0] - dx[lay.y_r()] - du.y_base);
+            let d_f_base = -k_gnd_l * (dx(0) - dx(lay.y_r()) - du_y_base);
             let d_f_drive = match regimes.robot.drive {
-                Drive::Linear => r.m_r * r.omega_r * (dx[lay.v_cmd()] - dx[lay.v_r()]),
+                Drive::Linear => r.m_r * r.omega_r * (dx(lay.v_cmd()) - dx(lay.v_r())),
                 Drive::High | Drive::Low => 0.0,
             };
             let f_drive = r.force_in(regimes.robot, &s, chain.reference().f_hold);
-            out_ext[9] = dx[lay.v_r()];
-            out_ext[10] = (d_f_drive - d_f_base) / r.m_r;
-            out_ext[11] = d_f_drive * s.v_r + f_drive * dx[lay.v_r()];
+            out[0] = dx(lay.v_r());
+            out[1] = (d_f_drive - d_f_base) / r.m_r;
+            out[2] = d_f_drive * s.v_r + f_drive * dx(lay.v_r());
         }
     }
+    out
 }
 
 /// The adjoint of [`directional_derivative`]: `dx = Jᵀ w` (the state part) and the input part
@@ -156,6 +176,9 @@ pub fn adjoint_derivative(
     w: &[f64],
     dx: &mut [f64],
 ) -> Loads {
+    if chain.is_exact() {
+        return super::exact::adjoint_derivative(chain, x, loads, regimes, w, dx);
+    }
     let n = chain.links();
     let lay = Layout { n };
     let inv_l = chain.inv_l();

@@ -12,6 +12,13 @@
 //! [`super::robot`]): its position and velocity (m, m/s), the drive's work so far (J), the
 //! commanded speed (m/s), the time since detection (s, 0 before) and the run's clock `t_R` (s,
 //! the time; it dates the detection). All six stay 0 (`t_R` too) with the robot off.
+//!
+//! **`kinematics = exact`** ([`super::exact`], issue 17) keeps this layout and its length: the
+//! position slots `p_0 … p_N` hold its generalized coordinates `(y_l, theta_1 … theta_N)` — the
+//! clamp node's height (m) and the absolute link angles (rad) — and `v_0 … v_N` their rates
+//! (m/s, rad/s). Angles rather than exact node heights: they are a global chart (heights
+//! degenerate where a link turns vertical) and the clamp's springs act on two of them directly.
+//! The robot's block after `alpha_max` means the same in both.
 
 /// Positions of the blocks of the state vector for `n` links.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

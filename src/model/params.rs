@@ -50,6 +50,54 @@ pub const ROBOT_T_REACT: f64 = 0.02;
 /// Default deceleration of the controlled stop `a_brake` (m/s²).
 pub const ROBOT_A_BRAKE: f64 = 5.0;
 
+/// The kinematics of the chain (issue 17): the paper's linearised model or the exact planar one.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Kinematics {
+    /// The paper's small-angle model (Eq. 6, 12): node heights `p_k = p_{k−1} + l theta_k`, no
+    /// horizontal motion, a constant mass matrix; valid to `theta_valid` = 0.4 rad.
+    #[default]
+    SmallAngle,
+    /// A geometrically exact planar chain of rigid links ([`super::exact`]): node positions
+    /// with `cos theta_k`, `sin theta_k`, kinetic energy in both directions, exact gravity;
+    /// valid while no link folds back, `|theta_k| < pi/2`.
+    Exact,
+}
+
+impl Kinematics {
+    /// The FMU's names of the items, in the order of their values (1, 2 in FMI).
+    pub const NAMES: [&'static str; 2] = ["small_angle", "exact"];
+
+    /// The item's FMU name.
+    pub fn name(self) -> &'static str {
+        Kinematics::NAMES[self.index()]
+    }
+
+    /// The item's 0-based index (`small_angle` = 0, `exact` = 1).
+    pub fn index(self) -> usize {
+        match self {
+            Kinematics::SmallAngle => 0,
+            Kinematics::Exact => 1,
+        }
+    }
+
+    /// The item of 0-based index `i`, if any.
+    pub fn from_index(i: usize) -> Option<Kinematics> {
+        match i {
+            0 => Some(Kinematics::SmallAngle),
+            1 => Some(Kinematics::Exact),
+            _ => None,
+        }
+    }
+
+    /// The item named `name` (`small_angle` or `exact`), if any.
+    pub fn from_name(name: &str) -> Option<Kinematics> {
+        Kinematics::NAMES
+            .iter()
+            .position(|&k| k == name)
+            .and_then(Kinematics::from_index)
+    }
+}
+
 /// Every parameter of the model, SI units; built by [`Params::defaults`], checked by
 /// [`Params::validate`].
 #[derive(Clone, Debug, PartialEq)]
@@ -136,6 +184,8 @@ pub struct Params {
     pub a_brake: f64,
     /// The body region backed by a rigid wall (ISO/TS 15066 quasi-static contact): `y_H` fixed.
     pub clamped: bool,
+    /// The kinematics (issue 17): `SmallAngle` (the paper's, default) or `Exact`.
+    pub kinematics: Kinematics,
 }
 
 impl Params {
@@ -200,6 +250,7 @@ impl Params {
             t_react: ROBOT_T_REACT,
             a_brake: ROBOT_A_BRAKE,
             clamped: false,
+            kinematics: Kinematics::SmallAngle,
         }
     }
 

@@ -53,6 +53,18 @@ impl Params {
 /// under its servo, `m_R ÿ + m_R omega_R ẏ + k_gnd_l y = 0` (`w ≤ 2 k_gnd_l/m_R` as for the
 /// cable, `s = omega_R`); its coupling to node 0 raises that node's mode by the factor
 /// `1 + m_node/m_R`, a few parts in 10⁴ for any arm heavier than a kilogram.
+///
+/// **The exact chain** (`kinematics = exact`, issue 17) takes the same limit. Its stiffness in
+/// the unrolled coordinates `y*_k = y_l + l Σ_{j≤k} delta theta_j` is this very `K` (the joint
+/// laws act on `alpha_i = Δtheta`, the clamp springs on `y_l`, `theta_1`; the tangent is again
+/// largest at `alpha = 0`), and its kinetic energy keeps the links' rotation `J Σ omega²`
+/// exactly while only turning the barycentres' velocities: the stiff zig-zag modes that set the
+/// limit keep their inertia. The large-angle terms the linearisation adds — gravity's and the
+/// tip loads' `l sin theta (…)`, the rates' `omega² l` — are of order `g/l`, `omega²`, five
+/// orders below the joints' `(2 M0 f/pi)/J`. Not a proof for every state: checked at random
+/// large-angle states (|theta| to 1.3 rad, rates to 10 rad/s, stops engaged) against every
+/// eigenvalue of the exact Jacobian (tests/model_exact.rs), where no decaying mode leaves the
+/// RK4 region at this limit.
 pub fn rk4_stability_limit(chain: &Chain) -> f64 {
     let beam = beam_stability_limit(chain);
     match chain.robot() {
