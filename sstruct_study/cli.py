@@ -38,6 +38,32 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-progress", action="store_true", help="no progress bars")
 
 
+def _robot_flags(p: argparse.ArgumentParser, what: str) -> None:
+    """The robot in the loop's flags (issue 18; sstruct_study/robot.py, defaults and sources in
+    docs/collision.md), the same for ``study`` and ``optimize``."""
+    from .robot import Robot
+
+    rb = Robot()
+    p.add_argument("--robot", action="store_true", help=what)
+    p.add_argument("--contact", default="both", choices=("transient", "clamped", "both"), help="with --robot: free (transient) or clamped (quasi-static) contact, or both (default both)")
+    p.add_argument("--contact-area", default="", metavar="[REGION:]CM2,...", help="with --robot: contact area A (cm²) for p = F/A, one number for every region or REGION:CM2 pairs (default: 1 cm² hand and arms, neck; 4 cm² elsewhere)")
+    for flag, name, unit in (("--m-R", "m_R", "kg"), ("--omega-R", "omega_R", "rad/s"), ("--F-R-max", "F_R_max", "N"),
+                             ("--F-detect", "F_detect", "N"), ("--alpha-detect", "alpha_detect", "rad"),
+                             ("--t-react", "t_react", "s"), ("--a-brake", "a_brake", "m/s²")):
+        p.add_argument(flag, type=float, default=getattr(rb, name), dest=name, help=f"with --robot: {name} ({unit}, default {getattr(rb, name):g})")
+
+
+def _robot_of(a):
+    """The :class:`~sstruct_study.robot.Robot` of the parsed flags (refused by name when bad)."""
+    from . import robot as R
+
+    return R.Robot(a.m_R, a.omega_R, a.F_R_max, a.t_react, a.a_brake, a.F_detect, a.alpha_detect)
+
+
+def _contacts(a) -> list[str]:
+    return ["transient", "clamped"] if a.contact == "both" else [a.contact]
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m sstruct_study", description="Collision studies of the sstruct FMU against ISO/TS 15066 body regions (docs/collision.md).")
     sub = p.add_subparsers(dest="command", required=True)
@@ -48,20 +74,11 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--kinematics", default="small_angle", choices=["small_angle", "exact", "both"],
                    help="the FMU's kinematics: small_angle (the paper's, default), exact (issue 17: no 0.4 rad bound, only fold-back at pi/2), or both side by side")
     s.add_argument("--traces", type=int, default=2, help="regions per design with a force-time trace (default 2)")
-    # issue 18: the robot in the loop (sstruct_study/robot.py; defaults and sources in docs/collision.md)
-    from .robot import Robot
-
-    rb = Robot()
-    s.add_argument("--robot", action="store_true", help="the robot in the loop: a robot of mass m_R carries the link, detects the contact, reacts and brakes; designs rigid + force detection, S + yield detection, S + force detection")
-    s.add_argument("--contact", default="both", choices=("transient", "clamped", "both"), help="with --robot: free (transient) or clamped (quasi-static) contact, or both (default both)")
-    s.add_argument("--contact-area", default="", metavar="[REGION:]CM2,...", help="with --robot: contact area A (cm²) for p = F/A, one number for every region or REGION:CM2 pairs (default: 1 cm² hand and arms, neck; 4 cm² elsewhere)")
-    for flag, name, unit in (("--m-R", "m_R", "kg"), ("--omega-R", "omega_R", "rad/s"), ("--F-R-max", "F_R_max", "N"),
-                             ("--F-detect", "F_detect", "N"), ("--alpha-detect", "alpha_detect", "rad"),
-                             ("--t-react", "t_react", "s"), ("--a-brake", "a_brake", "m/s²")):
-        s.add_argument(flag, type=float, default=getattr(rb, name), dest=name, help=f"with --robot: {name} ({unit}, default {getattr(rb, name):g})")
+    _robot_flags(s, "the robot in the loop: a robot of mass m_R carries the link, detects the contact, reacts and brakes; designs rigid + force detection, S + yield detection, S + force detection")
     s.add_argument("--react-curve", default="hand", help="with --robot: region of the permissible speed vs t_react plot, or 'none' (default hand)")
     o = sub.add_parser("optimize", help="preloads maximizing the smallest permissible speed over regions")
     _common(o)
+    _robot_flags(o, "optimize for the robot in the loop: the S-structure with its yield switch on a robot that detects, reacts and brakes, over every region and contact type (--contact)")
     o.add_argument("--load", type=float, default=1.0, help="working tip load for the stiffness constraint, N (default 1)")
     o.add_argument("--delta-max", type=float, default=0.5e-3, help="largest static tip deflection under the working load, m (default 0.5e-3)")
     o.add_argument("--m0-min", type=float, default=None, help="lower bound of every M0_i, N m (default 0.1 x the smallest Table 1 value)")
@@ -134,9 +151,9 @@ def cmd_robot_study(a) -> int:
 
     from . import robot as R
 
-    rb = R.Robot(a.m_R, a.omega_R, a.F_R_max, a.t_react, a.a_brake, a.F_detect, a.alpha_detect)
+    rb = _robot_of(a)
     regs = [r for r in regions(a.regions) + [custom_region(c) for c in a.custom_region] if r.transient_permitted]
-    contacts = ["transient", "clamped"] if a.contact == "both" else [a.contact]
+    contacts = _contacts(a)
     areas = _areas(a.contact_area)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -229,11 +246,21 @@ def cmd_optimize(a) -> int:
     if a.load <= 0 or a.delta_max <= 0:
         raise ValueError(f"--load and --delta-max must be > 0 (got {a.load}, {a.delta_max})")
     out = Path(a.out)
+    robot = None
+    if a.robot:
+        from .optimize import RobotObjective
+
+        if a.alpha_stop != D.ALPHA_STOP or a.k_stop != D.K_STOP:
+            raise ValueError(f"--robot optimizes the robot study's S-structure, whose end stops are the study's ({D.ALPHA_STOP} rad, {D.K_STOP:g} N m/rad): "
+                             "--alpha-stop/--k-stop cannot change them")
+        robot = RobotObjective(_robot_of(a), tuple(_contacts(a)), _areas(a.contact_area))
     with _runner(a) as runner:
         if a.opt_n_speeds < 2 or not (a.opt_rtol > 0):
             raise ValueError(f"--opt-n-speeds must be >= 2 and --opt-rtol > 0 (got {a.opt_n_speeds}, {a.opt_rtol})")
         s_opt = Settings(horizon=s.horizon, f_lo=s.f_lo, f_hi=s.f_hi, n_speeds=a.opt_n_speeds, rtol=a.opt_rtol, d_H=s.d_H)
-        opt = optimize_preloads(runner, blob, regs, s_opt, a.load, a.delta_max, bounds, a.alpha_stop, a.k_stop, a.popsize, a.maxiter, a.seed)
+        opt = optimize_preloads(runner, blob, regs, s_opt, a.load, a.delta_max, bounds, a.alpha_stop, a.k_stop, a.popsize, a.maxiter, a.seed, robot)
+        if robot is not None:
+            return _report_robot_optimum(a, runner, blob, regs, opt, robot, out)
         write_csv(out / "optimizer.csv", [
             {"M0": " ".join(repr(x) for x in e.M0), "deflection": e.deflection, "feasible": e.feasible, "v_min": e.v_min,
              **{f"v_{k}": v for k, v in e.per_region.items()}} for e in opt.evaluations
@@ -259,6 +286,37 @@ def cmd_optimize(a) -> int:
     print(f"smallest permissible speed over {', '.join(r.name for r in regs)} (verified by simulation): Table 1 {vmin['Table 1']:.3f} m/s, "
           f"optimized {vmin['optimized']:.3f} m/s (gain x{vmin['optimized'] / vmin['Table 1']:.2f}; optimizer's own estimate {opt.v_min:.3f}), rigid {vmin['rigid']:.3f} m/s")
     print(res.table())
+    return 0
+
+
+def _report_robot_optimum(a, runner, blob, regs, opt, robot, out: Path) -> int:
+    """``optimize --robot``: the optimum verified by an independent robot study (bisection at
+    ``--rtol``) beside Table 1's preloads and the rigid link, the trail and the preload plot."""
+    from . import robot as R
+    from .report import plot_preloads, write_csv
+
+    write_csv(out / "optimizer.csv", [
+        {"M0": " ".join(repr(x) for x in e.M0), "deflection": e.deflection, "feasible": e.feasible, "v_min": e.v_min,
+         **{f"v_{k}": v for k, v in e.per_region.items()}} for e in opt.evaluations
+    ])
+    designs = [robot.design(None, "Table 1 + yield"), robot.design(opt.M0, "optimized + yield"), R.DESIGNS[0]]
+    tasks = [(d, r, c == "clamped", robot.robot, robot.area(r), max(a.rtol, 0.01)) for r in regs for c in robot.contacts for d in designs]
+    speeds = runner.map(R.permissible_task, blob, tasks, "verification (robot)")
+    plot_preloads(out / "preloads.png", opt, a.load, a.delta_max)
+    (out / "optimizer_robot.txt").write_text(R.table(speeds) + "\n")
+    print(f"optimizer: {opt.nfev} designs evaluated ({opt.message}); robot in the loop, contacts {', '.join(robot.contacts)}")
+    print(f"{'joint':>5} {'Table 1 M0 [N m]':>17} {'optimized M0 [N m]':>19} {'ratio':>7}")
+    for i, (x, y) in enumerate(zip(opt.table1, opt.M0), 1):
+        print(f"{i:>5} {x:>17.4g} {y:>19.4g} {y / x:>7.3g}")
+    vmin = {d.name: min(sp.v_perm for sp in speeds if sp.design == d.name) for d in designs}
+    print(f"static tip deflection under {a.load:g} N: Table 1 {opt.table1_deflection * 1e3:.4g} mm, optimized {opt.deflection * 1e3:.4g} mm "
+          f"(limit {a.delta_max * 1e3:g} mm)")
+    print(f"smallest permissible speed over {', '.join(r.name for r in regs)} x {', '.join(robot.contacts)} (verified by simulation): "
+          f"Table 1 {vmin['Table 1 + yield']:.3f} m/s, optimized {vmin['optimized + yield']:.3f} m/s "
+          f"(gain x{vmin['optimized + yield'] / vmin['Table 1 + yield']:.2f}; optimizer's own estimate {opt.v_min:.3f}), "
+          f"rigid + force {vmin['rigid + force']:.3f} m/s")
+    print(R.table(speeds))
+    print(f"wrote {out}/optimizer.csv, optimizer_robot.txt, preloads.png")
     return 0
 
 

@@ -16,6 +16,13 @@ cases, then its speed sweeps and every bisection round, are each one batch on th
 Infeasible designs are not simulated and score ``deflection / delta_max`` > 0, worse than every
 feasible design (whose score is ``-v_min <= 0``): feasibility first, then speed (Deb's rule).
 The search starts from a population that includes Table 1's preloads.
+
+**With the robot in the loop** (issue 18, ``optimize --robot``): the speeds are those of
+:mod:`sstruct_study.robot` — the S-structure with its yield switch on a robot that detects,
+reacts and brakes — over every chosen region *and contact type* (transient, clamped or both), so
+that a clamped case's criterion (peak force and the settled clamping force) steers the preloads
+as well: ``v_min = min over (region, contact) of v_perm``. Each (design, region, contact) is one
+bisection, one task on the runner.
 """
 
 from __future__ import annotations
@@ -66,12 +73,38 @@ class OptResult:
     table1_deflection: float = math.nan
 
 
+@dataclass(frozen=True)
+class RobotObjective:
+    """The robot-in-the-loop objective: the robot (:class:`sstruct_study.robot.Robot`), the
+    contact types (``"transient"``, ``"clamped"``), the contact areas (cm², by region name) and
+    the S-structure's detection sensor (``"yield"``, its default, or ``"force"``)."""
+
+    robot: object
+    contacts: tuple = ("transient", "clamped")
+    areas: dict = field(default_factory=dict)
+    sensor: str = "yield"
+
+    def design(self, m0, name: str):
+        """The S-structure with preloads ``m0`` (N m) and this objective's sensor."""
+        from .robot import RobotDesign
+
+        return RobotDesign(name, "s", self.sensor, None if m0 is None else tuple(float(x) for x in m0))
+
+    def area(self, region: BodyRegion) -> float:
+        """The contact area (cm²) of ``region``."""
+        from .robot import AREA, AREA_DEFAULT
+
+        return self.areas.get(region.name, AREA.get(region.name, AREA_DEFAULT))
+
+
 class PreloadProblem:
     """The objective of :func:`optimize_preloads`, evaluated a population at a time on ``runner``."""
 
-    def __init__(self, runner, blob: FmuBlob, regions: list[BodyRegion], s: Settings, load: float, delta_max: float, alpha_stop, k_stop):
+    def __init__(self, runner, blob: FmuBlob, regions: list[BodyRegion], s: Settings, load: float, delta_max: float, alpha_stop, k_stop,
+                 robot: RobotObjective | None = None):
         self.runner, self.blob, self.regions, self.s = runner, blob, regions, s
         self.load, self.delta_max, self.alpha_stop, self.k_stop = load, delta_max, alpha_stop, k_stop
+        self.robot = robot
         self.evaluations: list[Evaluation] = []
         self._n = 0
 
@@ -94,12 +127,8 @@ class PreloadProblem:
         designs = [self.design(c) for c in cols]
         defl = self.deflections(designs)
         feasible = [d <= self.delta_max for d in defl]
-        sim = [d for d, ok in zip(designs, feasible) if ok]
-        speeds, _, _ = permissible_speeds(self.runner, self.blob, sim, self.regions, self.s, label="optimizer bisection") if sim else ([], [], [])
-        by_design: dict[str, dict] = {}
-        for sr in speeds:
-            v = sr.v_perm if sr.status in ("ok", "above range") else 0.0
-            by_design.setdefault(sr.design, {})[sr.region.name] = v
+        sim = [(c, d) for c, d, ok in zip(cols, designs, feasible) if ok]
+        by_design = self.robot_speeds(sim) if self.robot is not None else self.study_speeds([d for _, d in sim])
         scores = np.empty(len(cols))
         for j, (c, d, dl, ok) in enumerate(zip(cols, designs, defl, feasible)):
             if ok:
@@ -111,6 +140,35 @@ class PreloadProblem:
                 scores[j] = dl / self.delta_max if math.isfinite(dl) else 1e6
             self.evaluations.append(Evaluation(c, dl, ok, vmin, per))
         return scores
+
+
+    def study_speeds(self, designs: list[Design]) -> dict[str, dict]:
+        """``{design: {region: v_perm}}`` of the transient study (m/s; 0 where none passed)."""
+        speeds, _, _ = permissible_speeds(self.runner, self.blob, designs, self.regions, self.s, label="optimizer bisection") if designs else ([], [], [])
+        out: dict[str, dict] = {}
+        for sr in speeds:
+            v = sr.v_perm if sr.status in ("ok", "above range") else 0.0
+            out.setdefault(sr.design, {})[sr.region.name] = v
+        return out
+
+    def robot_speeds(self, sim: list[tuple]) -> dict[str, dict]:
+        """``{design: {"region/contact": v_perm}}`` with the robot in the loop (m/s; 0 where even
+        the lowest speed fails), for the ``(preloads, design)`` pairs ``sim``."""
+        from .robot import permissible_task
+
+        ob = self.robot
+        tasks, keys = [], []
+        for m0, d in sim:
+            rd = ob.design(m0, d.name)
+            for r in self.regions:
+                for contact in ob.contacts:
+                    tasks.append((rd, r, contact == "clamped", ob.robot, ob.area(r), self.s.rtol))
+                    keys.append((d.name, f"{r.name}/{contact}"))
+        res = self.runner.map(permissible_task, self.blob, tasks, "optimizer bisection (robot)") if tasks else []
+        out: dict[str, dict] = {}
+        for (name, key), sp in zip(keys, res):
+            out.setdefault(name, {})[key] = sp.v_perm
+        return out
 
 
 def optimize_preloads(
@@ -126,9 +184,12 @@ def optimize_preloads(
     popsize: int = 4,
     maxiter: int = 8,
     seed: int = 1,
+    robot: RobotObjective | None = None,
 ) -> OptResult:
     """Runs the optimizer; see the module's docstring. ``bounds`` (N m) on every M0_i: default
-    from 0.1 times the smallest to 10 times the largest Table 1 preload (:data:`M0_MAX_FACTOR`)."""
+    from 0.1 times the smallest to 10 times the largest Table 1 preload (:data:`M0_MAX_FACTOR`).
+    ``robot``: optimize for the robot in the loop over its contact types (the robot study's
+    bisection, ``s.rtol``) instead of the transient study without a robot."""
     from scipy.optimize import differential_evolution
 
     regions = [r for r in regions if r.transient_permitted]
@@ -137,7 +198,7 @@ def optimize_preloads(
     n = links(blob)
     table1 = tuple(s_structure(blob, None, alpha_stop, k_stop).param(f"M0[{i}]") for i in range(1, n))
     lo, hi = bounds if bounds is not None else (0.1 * min(table1), M0_MAX_FACTOR * max(table1))
-    prob = PreloadProblem(runner, blob, regions, s, load, delta_max, alpha_stop, k_stop)
+    prob = PreloadProblem(runner, blob, regions, s, load, delta_max, alpha_stop, k_stop, robot)
     x0 = np.clip(np.array(table1), lo, hi)
     prob.evaluate(np.array(table1).reshape(-1, 1))  # the baseline, Table 1 itself
     t1 = prob.evaluations[0]
@@ -173,4 +234,4 @@ def design_of(blob: FmuBlob, m0, alpha_stop=ALPHA_STOP, k_stop=K_STOP, name="opt
     return s_structure(blob, m0, alpha_stop, k_stop, name=name)
 
 
-__all__ = ["OptResult", "PreloadProblem", "optimize_preloads", "design_of"]
+__all__ = ["OptResult", "PreloadProblem", "RobotObjective", "optimize_preloads", "design_of"]

@@ -95,11 +95,13 @@ def limits(region: BodyRegion, area_cm2: float) -> tuple[float, float]:
 
 @dataclass(frozen=True)
 class RobotDesign:
-    """A link design with its detection sensor: ``sensor`` is ``force`` or ``yield``."""
+    """A link design with its detection sensor: ``sensor`` is ``force`` or ``yield``; ``M0`` the
+    S-structure's preloads M0[1..N-1] (N m), ``None`` for the FMU's (Table 1)."""
 
     name: str
     link: str  # "rigid" or "s"
     sensor: str  # "force", "yield" or "none"
+    M0: tuple | None = None
 
     def params(self, robot: Robot) -> dict:
         p = dict(CLAMP)
@@ -108,6 +110,10 @@ class RobotDesign:
         else:
             p.update({f"alpha_stop[{i}]": ALPHA_STOP for i in range(1, 6)})
             p["k_stop"] = K_STOP
+            if self.M0 is not None:
+                if len(self.M0) != 5:
+                    raise ValueError(f"the robot study's S-structure has 5 joints (N = 6); got {len(self.M0)} preloads")
+                p.update({f"M0[{i}]": float(m) for i, m in enumerate(self.M0, 1)})
         p["F_detect"] = robot.F_detect if self.sensor == "force" else 0.0
         p["alpha_detect"] = robot.alpha_detect if self.sensor == "yield" else 0.0
         return p
@@ -310,6 +316,13 @@ def permissible(fmu: str, design: RobotDesign, region: BodyRegion, clamped: bool
     return RobotSpeed(region.name, contact, design.name, a, why_hi, lo, f_t, f_qs)
 
 
+def permissible_task(blob, task: tuple) -> RobotSpeed:
+    """:func:`permissible` of ``task = (design, region, clamped, robot, area_cm2, rtol)`` on
+    ``blob``: one bisection, the unit of work the optimizer hands a runner (Dask or serial)."""
+    design, region, clamped, robot, area, rtol = task
+    return permissible(blob, design, region, clamped, robot, area, rtol=rtol)
+
+
 def ts_speed(region: BodyRegion, robot: Robot, m_link: float, area_cm2: float) -> float:
     """ISO/TS 15066's permissible transient speed with the robot's mass plus the link's:
     ``F_lim_T / sqrt(mu K_H)``, ``mu = (1/m_H + 1/(m_R + m_link))⁻¹``."""
@@ -331,14 +344,15 @@ def study(fmu: str, regions: list[BodyRegion], contacts: list[str], robot: Robot
 
 def table(speeds: list[RobotSpeed]) -> str:
     """The study's table, one line per (region, contact, design)."""
-    head = (f"{'region':<10} {'contact':<10} {'design':<14} {'v_perm m/s':>10} {'limited by':<18} "
+    w = max([14] + [len(s.design) for s in speeds])
+    head = (f"{'region':<10} {'contact':<10} {'design':<{w}} {'v_perm m/s':>10} {'limited by':<18} "
             f"{'t_detect ms':>11} {'stop mm':>8} {'F_peak N':>9} {'F_end N':>8} {'max|th|':>8} valid")
     lines = [head]
     for s in speeds:
         a = s.at
         f = lambda x, k=1.0, p=1: "-" if a is None or not math.isfinite(x) else f"{k * x:.{p}f}"
         lines.append(
-            f"{s.region:<10} {s.contact:<10} {s.design:<14} {s.v_perm:>10.3f} {s.limited_by:<18} "
+            f"{s.region:<10} {s.contact:<10} {s.design:<{w}} {s.v_perm:>10.3f} {s.limited_by:<18} "
             f"{f(a.t_detect if a else math.nan, 1e3):>11} {f(a.stop_distance if a else math.nan, 1e3):>8} "
             f"{f(a.F_peak if a else math.nan):>9} {f(a.F_end if a else math.nan):>8} "
             f"{f(a.theta_max if a else math.nan, 1.0, 3):>8} {a.valid if a else '-'}")

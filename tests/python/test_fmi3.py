@@ -78,14 +78,12 @@ def test_units_and_structure_agree_with_fmi2(fmu3_path, fmu_path):
             continue
         assert v.unit == v2[v.name].unit, v.name
         assert v.causality == v2[v.name].causality, v.name
-    # the input part: FMI 2.0's dependencies also name the continuous states (Model Exchange);
-    # the FMI 3.0 ones name the inputs only (states as dependencies: not yet)
-    inputs2 = {v.name for v in md2.modelVariables if v.causality == "input"}
-    deps2 = {
-        base(o.variable.name): sorted(d.name for d in (o.dependencies or []) if d.name in inputs2)
-        for o in md2.outputs
-    }
-    deps3 = {o.variable.name: sorted(d.name for d in (o.dependencies or [])) for o in md3.outputs}
+    # the dependencies, family by family: the same inputs and the same continuous states (FMI 3.0
+    # names a state array whole, `p`, where FMI 2.0 names its elements, `p[3]`)
+    deps2: dict = {}
+    for o in md2.outputs:
+        deps2.setdefault(base(o.variable.name), set()).update(base(d.name) for d in (o.dependencies or []))
+    deps3 = {o.variable.name: set(d.name for d in (o.dependencies or [])) for o in md3.outputs}
     assert deps3 == {k: v for k, v in deps2.items() if k != "N"}
     assert sorted({base(u.variable.name) for u in md2.initialUnknowns} - {"N"}) == sorted(
         u.variable.name for u in md3.initialUnknowns

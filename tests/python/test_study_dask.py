@@ -122,3 +122,26 @@ def test_optimizer_through_dask_finds_feasible_better_preloads(build_fmu, cluste
     best = D.s_structure(blob3, opt.M0, name="check")
     speeds, _, _ = permissible_speeds(SerialRunner(progress=False), blob3, [best], regs, s)
     assert speeds[0].v_perm == opt.v_min
+
+
+def test_optimizer_with_the_robot_in_the_loop_scores_both_contacts(blob, cluster, fmu_path):
+    """``optimize --robot`` (issue 18): every design is scored by the robot study over the region
+    *and* both contact types, each bisection a task on the cluster; Table 1's score is the serial
+    robot study's own number for the S-structure with its yield switch (same rtol), and the optimum
+    is feasible and at least as fast (a coarse rtol keeps this to ~15 bisections)."""
+    from sstruct_study import robot as R
+    from sstruct_study.optimize import RobotObjective
+
+    rob = RobotObjective(R.Robot(), ("transient", "clamped"))
+    s = Settings(rtol=0.1)
+    hand = region("hand")
+    opt = optimize_preloads(cluster, blob, [hand], s, load=1.0, delta_max=0.5e-3, popsize=1, maxiter=0, seed=2, robot=rob)
+    feasible = [e for e in opt.evaluations if e.feasible]
+    assert len(feasible) >= 2
+    assert all(set(e.per_region) == {"hand/transient", "hand/clamped"} for e in feasible)
+    t1 = opt.evaluations[0]
+    for contact in rob.contacts:
+        serial = R.permissible(fmu_path, R.DESIGNS[1], hand, contact == "clamped", rob.robot, rob.area(hand), rtol=0.1)
+        assert t1.per_region[f"hand/{contact}"] == serial.v_perm, contact
+    assert t1.v_min == min(t1.per_region.values()) > 0
+    assert opt.deflection <= 0.5e-3 and opt.v_min >= opt.table1_v_min

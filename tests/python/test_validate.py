@@ -61,7 +61,10 @@ def test_the_fmu_declares_what_the_table_says(build_fmu, links):
         deps = {d.name for d in u.dependencies}
         assert sorted(deps & inputs) == feed.get(name, []), name
         assert deps - inputs <= states, name
-    assert {d.name for d in outputs["y_tip"].dependencies} == {f"p[{links}]"}
+    # the tip's height: p[N] in the small-angle chain, y_l + l sum sin theta_k (every p) in the
+    # exact one (issue 17); one description serves both kinematics, so the union
+    assert {d.name for d in outputs["y_tip"].dependencies} == {f"p[{k}]" for k in range(links + 1)}
+    assert {d.name for d in outputs["y_l"].dependencies} == {"p[0]"}
     # angles carry rad with the deg display unit through their declared type
     theta = next(v for v in md.modelVariables if v.name == "theta[1]")
     assert theta.declaredType.unit == "rad" and theta.declaredType.displayUnit == "deg"
