@@ -112,6 +112,15 @@ class PreloadProblem:
         self._n += 1
         return s_structure(self.blob, [float(x) for x in m0], self.alpha_stop, self.k_stop, name=f"opt-{self._n}")
 
+    def design_or_refusal(self, m0) -> Design | None:
+        """:meth:`design`, or ``None`` when the FMU refuses it (e.g. its stability probe cannot
+        initialise it); the reason is printed, and the optimizer scores the design infeasible."""
+        try:
+            return self.design(m0)
+        except ValueError as e:
+            print(f"optimizer: design M0 = {', '.join(f'{x:.4g}' for x in m0)} refused: {e}")
+            return None
+
     def deflections(self, designs: list[Design]) -> list[float]:
         """Static tip deflection (m, > 0 down) of each design under the working load."""
         cases = [c for d in designs for c in static_cases(d, self.load)]
@@ -124,8 +133,12 @@ class PreloadProblem:
     def evaluate(self, population: np.ndarray) -> np.ndarray:
         """Scores (lower is better) of the columns of ``population`` (shape (N-1, S))."""
         cols = [tuple(float(v) for v in population[:, j]) for j in range(population.shape[1])]
-        designs = [self.design(c) for c in cols]
-        defl = self.deflections(designs)
+        built = [self.design_or_refusal(c) for c in cols]
+        designs = [d for d in built if d is not None]
+        defl_of = dict(zip([d.name for d in designs], self.deflections(designs))) if designs else {}
+        # a design the FMU refuses (its reason logged by design_or_refusal) is infeasible
+        defl = [defl_of[d.name] if d is not None else math.inf for d in built]
+        designs = built
         feasible = [d <= self.delta_max for d in defl]
         sim = [(c, d) for c, d, ok in zip(cols, designs, feasible) if ok]
         by_design = self.robot_speeds(sim) if self.robot is not None else self.study_speeds([d for _, d in sim])
@@ -140,7 +153,6 @@ class PreloadProblem:
                 scores[j] = dl / self.delta_max if math.isfinite(dl) else 1e6
             self.evaluations.append(Evaluation(c, dl, ok, vmin, per))
         return scores
-
 
     def study_speeds(self, designs: list[Design]) -> dict[str, dict]:
         """``{design: {region: v_perm}}`` of the transient study (m/s; 0 where none passed)."""

@@ -246,3 +246,31 @@ fn stiff_below_the_preload_compliant_above() {
         assert!((above / s_above - 1.0).abs() < 0.01);
     }
 }
+
+/// A design the preload optimizer drew (issue 18's robot study): strongly preloaded middle
+/// joints (25 and 13 N m beside 0.4 N m), the study's stiff clamp and end stops. Newton reaches
+/// a residual of a few 1e-12 N and then takes steps that each lower it by a rounding error
+/// without ever passing the step-size test; it used to spend its budget and refuse the design.
+/// At the budget's end a residual at rounding level (1e-9 of the applied forces, the test of a
+/// stalled line search) is converged: the equilibrium is found, and it is one (forces checked).
+#[test]
+fn a_residual_at_rounding_level_is_converged_when_the_budget_ends() {
+    let mut p = Params::defaults(6);
+    p.m0 = vec![1.17167347, 3.26100136, 25.28138539, 12.78381746, 0.43760368];
+    p.k_gnd_l = 1e9;
+    p.k_gnd_r = 1e7;
+    p.alpha_stop = vec![0.05; 5];
+    p.k_stop = 1e4;
+    let chain = Chain::new(&p).unwrap();
+    let sol = equilibrium(&chain, Loads::default(), None).expect("the equilibrium");
+    // the residual against the applied forces: 6 links' weight, 5.8 N
+    let weight = 6.0 * p.m * p.g;
+    assert!(sol.residual <= 1e-9 * weight, "{sol:?}");
+    let mut q = vec![0.0; 7];
+    chain.forces(&sol.p, &[0.0; 7], 0.0, 0.0, &mut q);
+    chain.add_base_forces(Loads::default(), &mut q);
+    assert!(q.iter().all(|f| f.abs() <= 1e-9 * weight), "{q:?}");
+    // and the FMU's initialisation takes it (at a substep below this stiff clamp's limit)
+    p.h_int = 2e-6;
+    Simulation::new(p, Loads::default(), 0.0).expect("initialised");
+}

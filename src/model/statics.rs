@@ -132,6 +132,13 @@ fn newton(
     let mut trial = vec![0.0; n + 1];
     let mut band = Pentadiagonal::zeros(n + 1);
     let norm = |v: &[f64]| v.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    // the scale of the applied forces (N), against which a residual is at rounding level
+    let scale = n as f64 * (chain.m() * chain.g()).abs()
+        + loads.t_r.abs()
+        + loads.m_r.abs() / chain.l()
+        + chain.ground().0 * loads.y_base.abs()
+        + chain.ground().1 * loads.theta_base.abs() / chain.l()
+        + 1.0;
     chain.forces(&p, &zero, loads.t_r, loads.m_r, &mut q);
     chain.add_base_forces(loads, &mut q);
     let mut polish = 0;
@@ -164,12 +171,6 @@ fn newton(
         if !accepted {
             // No step improves V or the residual: that happens only at rounding level, which
             // the residual must confirm against the scale of the applied forces.
-            let scale = n as f64 * (chain.m() * chain.g()).abs()
-                + loads.t_r.abs()
-                + loads.m_r.abs() / chain.l()
-                + chain.ground().0 * loads.y_base.abs()
-                + chain.ground().1 * loads.theta_base.abs() / chain.l()
-                + 1.0;
             if r0 <= 1e-9 * scale {
                 return Ok(StaticSolution {
                     p,
@@ -195,9 +196,21 @@ fn newton(
             }
         }
     }
+    // The budget spent with the residual at rounding level: steps that each lower the residual
+    // by a rounding error (so are accepted) but never shrink below the polish test, seen with
+    // stiff, strongly preloaded joints (residual 5e-12 N against a 1e-9 × 7 N threshold).
+    // Converged by the same test as above.
+    let r = norm(&q);
+    if r <= 1e-9 * scale {
+        return Ok(StaticSolution {
+            p,
+            iterations: max_iterations,
+            residual: r,
+        });
+    }
     Err(StaticsError::NoConvergence {
         iterations: max_iterations,
-        residual: norm(&q),
+        residual: r,
     })
 }
 
