@@ -39,11 +39,17 @@
 //! the two passes; one evaluation costs one `sincos` and one joint law per link and allocates
 //! nothing (a stack buffer for `N ≤ 8`, else a buffer per thread, grown once).
 //!
-//! **Cost** (`cargo bench --bench exact`): ≈ 3.6–3.9× the small-angle RK4 step at N = 6 and
-//! 600, ≈ 45 ns per link. The tip-to-clamp pass is one chain of dependent operations, each
-//! link's `D_k` (a division) waiting on `A_{k+1}`: ≈ 60 cycles of latency per link that no
-//! reordering hides (an inline `sincos` in place of libm's changed nothing measurable). The
-//! small-angle chain's constant mass matrix has no such chain at run time.
+//! **Cost** (`cargo bench --bench exact`, one interleaved run): ≈ 2.95× the small-angle RK4 step
+//! at N = 6 and 3.16× at N = 600 (derivative ≈ 210 ns and 17 µs, ≈ 28 ns per link; 3.4× and
+//! 4.15×, 23 µs, before the two passes were rewritten for latency). Where the time went before
+//! that, at N = 600 (passes skipped one at a time): the tip-to-clamp pass 36 %, the
+//! clamp-to-tip pass 22 %, the joint law (Eq. 1, its atan in SIMD lanes) 23 %, libm's `sincos`
+//! 18 % (a SIMD `sincos` bit-identical to libm's was measured slower: it evaluates both
+//! quadrants' kernels).
+//! The tip-to-clamp pass is one chain of dependent operations: each link's `D_k` (a division)
+//! waits on `A_{k+1}`, so each term is written with as few operations after `A_{k+1}` as the
+//! algebra allows and the clamp-to-tip pass as a 2×2 affine map per link. The small-angle
+//! chain's constant mass matrix has no such chain at run time.
 //! Against Pinocchio's `aba` through its Python binding: ≈ 0.1× its time per evaluation.
 //!
 //! **Generalized torques** `τ_k = S_k − S_{k−1}` with the joint moments
@@ -339,6 +345,7 @@ pub fn derivative_generic<S: JointMoments>(
         let base = PER_LINK * (k - 1);
         let (s, co) = (work[base], work[base + 1]);
         let om = w[k];
+        let om2 = om * om;
         // τ_k = S_k − S_{k−1}, plus the clamp's spring on link 1 and M_r on link N
         let mut tau = if k < n { work[base + 4] } else { -u.m_r };
         if k > 1 {
@@ -346,32 +353,36 @@ pub fn derivative_generic<S: JointMoments>(
         } else {
             tau = tau + tau_gnd;
         }
-        // P = (m l/2) I + l A, u = (−s, c), e = (c, s)
-        let pxx = c(ml2) + c(l) * axx;
-        let pxy = c(l) * axy;
-        let pyy = c(ml2) + c(l) * ayy;
-        let (pux, puy) = (pxy * co - pxx * s, pyy * co - pxy * s);
-        let (pex, pey) = (pxx * co + pxy * s, pxy * co + pyy * s);
-        // uᵀA u and uᵀA e
-        let (aux, auy) = (axy * co - axx * s, ayy * co - axy * s);
-        let uau = aux * (-s) + auy * co;
-        let uae = aux * co + auy * s;
-        let d = d0 + c(l * l) * uau;
-        let om2 = om * om;
-        // uᵀ(2 b − w): w = (0, wy)
-        let u2bw = (-s) * (c(2.0) * bx) + co * (c(2.0) * by - wy);
-        // one division per link (its latency is on the recursion's critical path)
+        // The recursion's critical path runs through A (and b): each of its terms below is
+        // written as few dependent operations on A as the algebra allows, the direction's own
+        // products (l s, l c, l² s², …) off that path. u = (−s, c), e = (c, s).
+        let (ls, lc) = (c(l) * s, c(l) * co);
+        let (l2ss, l2cc, l2sc2) = (ls * ls, lc * lc, c(2.0) * ls * lc);
+        // P u with P = (m l/2) I + l A
+        let pux = (axy * lc - axx * ls) - c(ml2) * s;
+        let puy = (ayy * lc - axy * ls) + c(ml2) * co;
+        // D_k = J + m l²/4 + l² uᵀA u, uᵀA u = axx s² − 2 axy s c + ayy c²
+        let d = (d0 + axx * l2ss) + (ayy * l2cc - axy * l2sc2);
+        // uᵀA e and P e
+        let uae = (axy * co - axx * s) * co + (ayy * co - axy * s) * s;
+        let pex = (axx * lc + axy * ls) + c(ml2) * co;
+        let pey = (axy * lc + ayy * ls) + c(ml2) * s;
+        // g_k D_k = τ − (l/2)(uᵀ(2 b − w) − 2 l ω² uᵀA e), uᵀ(2 b − w) = −2 s bx + 2 c by − c wy
+        let g_num = (tau + c(half_l) * co * wy + c(l * l) * om2 * uae) + (ls * bx - lc * by);
+        // one division per link (its latency is on the recursion's critical path; the
+        // products it scales are ready before it is)
         let inv_d = c(1.0) / d;
-        let gk = (tau - c(half_l) * (u2bw - c(2.0 * l) * om2 * uae)) * inv_d;
-        let (hx, hy) = (pux * inv_d, puy * inv_d);
-        work[base + 2] = hx;
-        work[base + 3] = hy;
+        let (qxx, qxy, qyy) = (pux * pux, pux * puy, puy * puy);
+        let gk = g_num * inv_d;
+        work[base + 2] = pux * inv_d;
+        work[base + 3] = puy * inv_d;
         work[base + 4] = gk;
-        axx = c(m) + axx - pux * hx;
-        axy = axy - pux * hy;
-        ayy = c(m) + ayy - puy * hy;
-        bx = pux * gk - om2 * pex + bx;
-        by = puy * gk - om2 * pey + by - wy;
+        // A_k = m I + A_{k+1} − (P u)(P u)ᵀ / D_k,  b_k = (P u) g_k − ω² P e + b_{k+1} − w
+        axx = (c(m) + axx) - qxx * inv_d;
+        axy = axy - qxy * inv_d;
+        ayy = (c(m) + ayy) - qyy * inv_d;
+        bx = (bx - om2 * pex) + pux * gk;
+        by = (by - (om2 * pey + wy)) + puy * gk;
     }
     // (5) the clamp's slider: massless, x held, its spring balancing F_1,y
     let yl_dd = (f_s - by) / ayy;
@@ -390,11 +401,16 @@ pub fn derivative_generic<S: JointMoments>(
             work[base + 3],
             work[base + 4],
         );
-        let th_dd = gk - (hx * ax + hy * ay);
-        acc[k] = th_dd;
+        acc[k] = gk - (hx * ax + hy * ay);
+        // a_k = a_{k−1} + l (θ̈_k u_k − ω_k² e_k) with θ̈_k substituted: a 2×2 affine map of
+        // a_{k−1} whose coefficients wait on nothing, so the pass's dependent chain per link
+        // is one product and two sums (θ̈_k itself, above, is off it)
+        let (ls, lc) = (c(l) * s, c(l) * co);
         let om2 = w[k] * w[k];
-        ax = ax + c(l) * (-(th_dd * s) - om2 * co);
-        ay = ay + c(l) * (th_dd * co - om2 * s);
+        let (cx, cy) = (-(ls * gk) - c(l) * om2 * co, lc * gk - c(l) * om2 * s);
+        let (txx, txy) = (c(1.0) + ls * hx, ls * hy);
+        let (tyx, tyy) = (-(lc * hx), c(1.0) - lc * hy);
+        (ax, ay) = ((txx * ax + txy * ay) + cx, (tyx * ax + tyy * ay) + cy);
     }
     // (7) the bodies on the tip and the energy budget's quadratures
     dext[0] = if chain.impactor().is_some() {
