@@ -143,12 +143,19 @@ fn random_state(chain: &Chain, rng: &mut SplitMix64) -> Vec<f64> {
     x[lay.v_m()] = v_tip + rng.uniform(-1.0, 1.0);
     x[lay.y_h()] = y_tip + rng.uniform(-1e-3, 1e-3);
     x[lay.v_h()] = rng.uniform(-1.0, 1.0);
+    if chain.robot().is_some() {
+        // the robot moving toward the body, its servo off the commanded speed (within its
+        // force limit or clipped), before any detection
+        x[lay.y_r()] = rng.uniform(-1e-4, 1e-4);
+        x[lay.v_cmd()] = 0.3;
+        x[lay.v_r()] = 0.3 + rng.uniform(-0.5, 0.5);
+    }
     x
 }
 
 /// The exact Jacobian (dual numbers through the recursion) against central differences, and
 /// the adjoint against it (`⟨w, J v⟩ = ⟨Jᵀ w, v⟩`), at random large-angle states with every
-/// law on (cable, contact, stops engaged or not). Central differences of step `h` err by
+/// law on (cable, contact, stops engaged or not; the robot at the clamp for N = 6). Central differences of step `h` err by
 /// O(h² f''') + O(ε f/h); with h = 1e-6 relative the agreement is ≈ 1e-7 of the largest entry,
 /// so 1e-5 of the column's scale is asked; the adjoint shares the recursion and must agree to
 /// rounding, 1e-11 of the product's scale.
@@ -160,6 +167,8 @@ fn exact_jacobian_matches_differences_and_its_adjoint() {
         p.impactor = true;
         p.contact = true;
         p.alpha_stop = vec![0.3; n - 1];
+        // the robot's block and the clamp springs' moving anchor (issue 18) in the dual numbers
+        p.robot = n == 6;
         let chain = Chain::new(&p).unwrap();
         let dim = chain.layout().dim();
         let loads = Loads {

@@ -2,7 +2,7 @@
 //! reaction and controlled stop) and the clamped body region. The issue's four invariants, each
 //! against its closed form, on N = 6 over a few tens of milliseconds.
 
-use sstruct::model::params::step_below;
+use sstruct::model::params::{step_below, Kinematics};
 use sstruct::model::stability::rk4_stability_limit;
 use sstruct::model::Chain;
 use sstruct::{Loads, Params, Simulation};
@@ -203,40 +203,61 @@ fn a_stiff_servo_gives_the_peak_of_a_fixed_clamp_at_the_same_relative_speed() {
 
 /// Invariant 4a: the energy balance with the robot on closes at the level tests/model_energy.rs
 /// asks of the damped rig (1e-8 J over a run): the drive's work, the robot's kinetic energy,
-/// its brakes' share, through detection, the stop and the hold; S-structure, gravity on.
+/// its brakes' share, through detection, the stop and the hold; S-structure, gravity on; in
+/// both kinematics (issue 17: the exact chain's clamp springs pull toward the robot too, and
+/// its energies carry the robot's terms). The yield switch trips at 3 mrad, where the two
+/// kinematics differ by O(alpha²) ~ 1e-5 relative: their detection times agree to 1e-3.
 #[test]
 fn the_energy_balance_holds_through_detection_braking_and_the_hold() {
-    let mut p = Params {
-        contact: true,
-        m_h: HAND.0,
-        k_h: HAND.1,
-        v_h: 0.0,
-        d_h: 1e-3,
-        alpha_stop: vec![0.05; 5],
-        k_stop: 1e4,
-        robot: true,
-        v_r: 0.3,
-        alpha_detect: 0.003,
-        t_react: 0.01,
-        a_brake: 20.0,
-        locate_events: true,
-        ..Params::defaults(6)
-    };
-    stable(&mut p);
-    let mut sim = Simulation::new(p, Loads::default(), 0.0).unwrap();
-    let (_, drift) = run(&mut sim, 0.06, 1e-3);
-    let o = sim.outputs();
-    println!(
-        "energy: drift {drift:e} J, W_drive {} J, detected {} at {} s, stopped {}, E_diss {} J, F_c_max {} alpha_max {}",
-        o.robot.w_drive, o.robot.detected, o.robot.t_detect, o.robot.stopped, o.energies.dissipated, o.f_c_max, o.alpha_max
-    );
-    assert!(o.robot.detected && o.robot.stopped, "{:?}", o.robot);
+    let mut t_detect = Vec::new();
+    for kinematics in [Kinematics::SmallAngle, Kinematics::Exact] {
+        let mut p = Params {
+            contact: true,
+            m_h: HAND.0,
+            k_h: HAND.1,
+            v_h: 0.0,
+            d_h: 1e-3,
+            alpha_stop: vec![0.05; 5],
+            k_stop: 1e4,
+            robot: true,
+            v_r: 0.3,
+            alpha_detect: 0.003,
+            t_react: 0.01,
+            a_brake: 20.0,
+            locate_events: true,
+            kinematics,
+            ..Params::defaults(6)
+        };
+        stable(&mut p);
+        let mut sim = Simulation::new(p, Loads::default(), 0.0).unwrap();
+        let (_, drift) = run(&mut sim, 0.06, 1e-3);
+        let o = sim.outputs();
+        println!(
+            "{kinematics:?}: drift {drift:e} J, W_drive {} J, detected {} at {} s, stopped {}, E_diss {} J, F_c_max {} alpha_max {}",
+            o.robot.w_drive, o.robot.detected, o.robot.t_detect, o.robot.stopped, o.energies.dissipated, o.f_c_max, o.alpha_max
+        );
+        assert!(
+            o.robot.detected && o.robot.stopped,
+            "{kinematics:?}: {:?}",
+            o.robot
+        );
+        assert!(
+            o.robot.w_drive.abs() > 1e-4,
+            "{kinematics:?}: the drive must work: {} J",
+            o.robot.w_drive
+        );
+        assert!(
+            drift <= 1e-8,
+            "{kinematics:?}: energy balance drifted by {drift:e} J"
+        );
+        t_detect.push(o.robot.t_detect);
+    }
     assert!(
-        o.robot.w_drive.abs() > 1e-4,
-        "the drive must work: {} J",
-        o.robot.w_drive
+        (t_detect[1] / t_detect[0] - 1.0).abs() <= 1e-3,
+        "detection: small-angle {} s, exact {} s",
+        t_detect[0],
+        t_detect[1]
     );
-    assert!(drift <= 1e-8, "energy balance drifted by {drift:e} J");
 }
 
 /// Invariant 4b: a state saved mid-stop (after detection, while braking) and restored continues
