@@ -347,9 +347,19 @@ fn exact_equilibrium(chain: &Chain, loads: Loads) -> Result<StaticSolution, Stat
         }
     }
     exact_gradient(chain, &q, loads, &mut grad, &mut diag, &mut off);
+    // the budget spent at rounding level: converged by the stalled line search's test, as in
+    // the small-angle Newton above
+    let r = norm(&grad);
+    if r <= 1e-9 * scale {
+        return Ok(StaticSolution {
+            p: q,
+            iterations: MAX_ITERATIONS,
+            residual: r,
+        });
+    }
     Err(StaticsError::NoConvergence {
         iterations: MAX_ITERATIONS,
-        residual: norm(&grad),
+        residual: r,
     })
 }
 
