@@ -231,7 +231,7 @@ def cmd_study(a) -> int:
 
 def cmd_optimize(a) -> int:
     from .optimize import optimize_preloads
-    from .report import plot_preloads, write_csv
+    from .report import plot_preloads
     from .study import run_study
 
     s = settings_of(a)
@@ -261,10 +261,7 @@ def cmd_optimize(a) -> int:
         opt = optimize_preloads(runner, blob, regs, s_opt, a.load, a.delta_max, bounds, a.alpha_stop, a.k_stop, a.popsize, a.maxiter, a.seed, robot)
         if robot is not None:
             return _report_robot_optimum(a, runner, blob, regs, opt, robot, out)
-        write_csv(out / "optimizer.csv", [
-            {"M0": " ".join(repr(x) for x in e.M0), "deflection": e.deflection, "feasible": e.feasible, "v_min": e.v_min,
-             **{f"v_{k}": v for k, v in e.per_region.items()}} for e in opt.evaluations
-        ])
+        _write_trail(out, opt)
         # verification by simulation: the optimum and Table 1 through a full study at the finer
         # --n-speeds / --rtol (an independent bisection, not the optimizer's own numbers), and the
         # static deflection again from the FMU
@@ -277,9 +274,7 @@ def cmd_optimize(a) -> int:
         defl_check = st[0].y_tip - st[1].y_tip
         plot_preloads(out / "preloads.png", opt, a.load, a.delta_max)
     print(f"optimizer: {opt.nfev} designs evaluated ({opt.message})")
-    print(f"{'joint':>5} {'Table 1 M0 [N m]':>17} {'optimized M0 [N m]':>19} {'ratio':>7}")
-    for i, (x, y) in enumerate(zip(opt.table1, opt.M0), 1):
-        print(f"{i:>5} {x:>17.4g} {y:>19.4g} {y / x:>7.3g}")
+    _print_preloads(opt)
     vmin = {d: min((sr.v_perm if sr.status in ("ok", "above range") else 0.0) for sr in res.speeds if sr.design == d) for d in ("Table 1", "optimized", "rigid")}
     print(f"static tip deflection under {a.load:g} N: Table 1 {opt.table1_deflection * 1e3:.4g} mm, optimized {opt.deflection * 1e3:.4g} mm "
           f"(re-checked {defl_check * 1e3:.4g} mm; limit {a.delta_max * 1e3:g} mm)")
@@ -289,25 +284,37 @@ def cmd_optimize(a) -> int:
     return 0
 
 
-def _report_robot_optimum(a, runner, blob, regs, opt, robot, out: Path) -> int:
-    """``optimize --robot``: the optimum verified by an independent robot study (bisection at
-    ``--rtol``) beside Table 1's preloads and the rigid link, the trail and the preload plot."""
-    from . import robot as R
-    from .report import plot_preloads, write_csv
+def _write_trail(out: Path, opt) -> None:
+    """``optimizer.csv``: every design the optimizer tried, its deflection, feasibility and speeds."""
+    from .report import write_csv
 
     write_csv(out / "optimizer.csv", [
         {"M0": " ".join(repr(x) for x in e.M0), "deflection": e.deflection, "feasible": e.feasible, "v_min": e.v_min,
          **{f"v_{k}": v for k, v in e.per_region.items()}} for e in opt.evaluations
     ])
+
+
+def _print_preloads(opt) -> None:
+    """The optimized preloads beside Table 1's, joint by joint."""
+    print(f"{'joint':>5} {'Table 1 M0 [N m]':>17} {'optimized M0 [N m]':>19} {'ratio':>7}")
+    for i, (x, y) in enumerate(zip(opt.table1, opt.M0), 1):
+        print(f"{i:>5} {x:>17.4g} {y:>19.4g} {y / x:>7.3g}")
+
+
+def _report_robot_optimum(a, runner, blob, regs, opt, robot, out: Path) -> int:
+    """``optimize --robot``: the optimum verified by an independent robot study (bisection at
+    ``--rtol``) beside Table 1's preloads and the rigid link, the trail and the preload plot."""
+    from . import robot as R
+    from .report import plot_preloads
+
+    _write_trail(out, opt)
     designs = [robot.design(None, "Table 1 + yield"), robot.design(opt.M0, "optimized + yield"), R.DESIGNS[0]]
     tasks = [(d, r, c == "clamped", robot.robot, robot.area(r), max(a.rtol, 0.01)) for r in regs for c in robot.contacts for d in designs]
     speeds = runner.map(R.permissible_task, blob, tasks, "verification (robot)")
     plot_preloads(out / "preloads.png", opt, a.load, a.delta_max)
     (out / "optimizer_robot.txt").write_text(R.table(speeds) + "\n")
     print(f"optimizer: {opt.nfev} designs evaluated ({opt.message}); robot in the loop, contacts {', '.join(robot.contacts)}")
-    print(f"{'joint':>5} {'Table 1 M0 [N m]':>17} {'optimized M0 [N m]':>19} {'ratio':>7}")
-    for i, (x, y) in enumerate(zip(opt.table1, opt.M0), 1):
-        print(f"{i:>5} {x:>17.4g} {y:>19.4g} {y / x:>7.3g}")
+    _print_preloads(opt)
     vmin = {d.name: min(sp.v_perm for sp in speeds if sp.design == d.name) for d in designs}
     print(f"static tip deflection under {a.load:g} N: Table 1 {opt.table1_deflection * 1e3:.4g} mm, optimized {opt.deflection * 1e3:.4g} mm "
           f"(limit {a.delta_max * 1e3:g} mm)")

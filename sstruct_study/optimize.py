@@ -133,12 +133,11 @@ class PreloadProblem:
     def evaluate(self, population: np.ndarray) -> np.ndarray:
         """Scores (lower is better) of the columns of ``population`` (shape (N-1, S))."""
         cols = [tuple(float(v) for v in population[:, j]) for j in range(population.shape[1])]
-        built = [self.design_or_refusal(c) for c in cols]
-        designs = [d for d in built if d is not None]
-        defl_of = dict(zip([d.name for d in designs], self.deflections(designs))) if designs else {}
-        # a design the FMU refuses (its reason logged by design_or_refusal) is infeasible
-        defl = [defl_of[d.name] if d is not None else math.inf for d in built]
-        designs = built
+        designs = [self.design_or_refusal(c) for c in cols]
+        built = [d for d in designs if d is not None]
+        defl_of = dict(zip([d.name for d in built], self.deflections(built))) if built else {}
+        # a design the FMU refuses (None; its reason printed by design_or_refusal) is infeasible
+        defl = [defl_of[d.name] if d is not None else math.inf for d in designs]
         feasible = [d <= self.delta_max for d in defl]
         sim = [(c, d) for c, d, ok in zip(cols, designs, feasible) if ok]
         by_design = self.robot_speeds(sim) if self.robot is not None else self.study_speeds([d for _, d in sim])

@@ -76,6 +76,14 @@ const MAX_ITERATIONS: usize = 200;
 /// Iterations a warm start gets before the solver falls back to the straight beam.
 const WARM_ITERATIONS: usize = 30;
 
+/// Whether a residual (N, or N m in the exact chain's coordinates) is at rounding level
+/// against `scale`, the size of the applied forces: the convergence test of both Newtons where
+/// their steps no longer decide it (a stalled line search, a spent budget).
+#[inline]
+fn at_rounding_level(residual: f64, scale: f64) -> bool {
+    residual <= 1e-9 * scale
+}
+
 /// Total potential energy at node heights `p` under `loads` (J), including the loads' potential
 /// `T_r y_tip + M_r theta_tip`, the end stops and the ground springs about the base's anchor;
 /// `−∂V/∂p` is [`Chain::forces`] at zero velocity plus [`Chain::add_base_forces`].
@@ -171,7 +179,7 @@ fn newton(
         if !accepted {
             // No step improves V or the residual: that happens only at rounding level, which
             // the residual must confirm against the scale of the applied forces.
-            if r0 <= 1e-9 * scale {
+            if at_rounding_level(r0, scale) {
                 return Ok(StaticSolution {
                     p,
                     iterations: it,
@@ -201,7 +209,7 @@ fn newton(
     // stiff, strongly preloaded joints (residual 5e-12 N against a 1e-9 × 7 N threshold).
     // Converged by the same test as above.
     let r = norm(&q);
-    if r <= 1e-9 * scale {
+    if at_rounding_level(r, scale) {
         return Ok(StaticSolution {
             p,
             iterations: max_iterations,
@@ -324,7 +332,7 @@ fn exact_equilibrium(chain: &Chain, loads: Loads) -> Result<StaticSolution, Stat
             t *= 0.5;
         }
         if !accepted {
-            if r0 <= 1e-9 * scale {
+            if at_rounding_level(r0, scale) {
                 return Ok(StaticSolution {
                     p: q,
                     iterations: it,
@@ -350,7 +358,7 @@ fn exact_equilibrium(chain: &Chain, loads: Loads) -> Result<StaticSolution, Stat
     // the budget spent at rounding level: converged by the stalled line search's test, as in
     // the small-angle Newton above
     let r = norm(&grad);
-    if r <= 1e-9 * scale {
+    if at_rounding_level(r, scale) {
         return Ok(StaticSolution {
             p: q,
             iterations: MAX_ITERATIONS,
