@@ -45,6 +45,7 @@ pub mod rhs;
 pub mod robot;
 pub mod scalar;
 pub mod simd;
+pub mod sincos;
 pub mod stability;
 pub mod statics;
 pub mod stops;

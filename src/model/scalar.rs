@@ -17,7 +17,7 @@ pub trait Scalar:
     fn c(v: f64) -> Self;
     /// The value (the tangent dropped).
     fn v(self) -> f64;
-    /// `(sin self, cos self)` (libm, the same bits on every platform).
+    /// `(sin self, cos self)` ([`super::sincos`], the same bits on every platform).
     fn sin_cos(self) -> (Self, Self);
     /// A smooth scalar function applied at `self`, given its value `f` and slope `df` at
     /// `self.v()` (the joint law, Eq. 1, whose value comes from its SIMD kernel).
@@ -35,7 +35,7 @@ impl Scalar for f64 {
     }
     #[inline(always)]
     fn sin_cos(self) -> (f64, f64) {
-        libm::sincos(self)
+        super::sincos::sincos(self)
     }
     #[inline(always)]
     fn apply(self, f: f64, _df: f64) -> f64 {
@@ -107,7 +107,7 @@ impl Scalar for Dual {
     }
     #[inline(always)]
     fn sin_cos(self) -> (Dual, Dual) {
-        let (s, c) = libm::sincos(self.v);
+        let (s, c) = super::sincos::sincos(self.v);
         (Dual::new(s, c * self.d), Dual::new(c, -s * self.d))
     }
     #[inline(always)]

@@ -230,7 +230,7 @@ pub fn exact_potential(chain: &Chain, q: &[f64], loads: Loads) -> f64 {
     let mut v = chain.ground_springs().potential(q[0], q[1], loads);
     v += (n as f64 * m * g + loads.t_r) * q[0];
     for (k, &theta) in q.iter().enumerate().skip(1) {
-        v += l * libm::sincos(theta).0 * load_beyond(chain, k, loads);
+        v += l * super::sincos::sincos(theta).0 * load_beyond(chain, k, loads);
     }
     for i in 0..n - 1 {
         let alpha = q[i + 2] - q[i + 1];
@@ -262,7 +262,7 @@ fn exact_gradient(
     diag.iter_mut().for_each(|v| *v = 0.0);
     off.iter_mut().for_each(|v| *v = 0.0);
     for k in 1..=n {
-        let (s, c) = libm::sincos(q[k]);
+        let (s, c) = super::sincos::sincos(q[k]);
         let w = load_beyond(chain, k, loads);
         grad[k] += l * c * w;
         diag[k] -= l * s * w;
