@@ -35,21 +35,29 @@
 //!
 //! The clamp's slider is massless and holds `x` rigidly: `a_0 = (0, ÿ_l)` and its spring balances
 //! `F_1`'s vertical part, `ÿ_l = (F_s − b_1,y)/A_1,yy`, `F_s = −k_gnd_l (y_l − y_base)`; then
-//! the accelerations follow from the clamp to the tip. Five numbers per link are kept between
-//! the two passes; one evaluation costs one `sincos` and one joint law per link and allocates
-//! nothing (a stack buffer for `N ≤ 8`, else a buffer per thread, grown once).
+//! the accelerations follow from the clamp to the tip. Six numbers per link are kept between
+//! the two passes; one evaluation costs one `sincos` ([`super::sincos`], SIMD pairs) and one
+//! joint law per link and allocates nothing (a stack buffer for `N ≤ 8`, else a buffer per
+//! thread, grown once).
 //!
-//! **Cost** (`cargo bench --bench exact`, one interleaved run): ≈ 2.95× the small-angle RK4 step
-//! at N = 6 and 3.16× at N = 600 (derivative ≈ 210 ns and 17 µs, ≈ 28 ns per link; 3.4× and
-//! 4.15×, 23 µs, before the two passes were rewritten for latency). Where the time went before
-//! that, at N = 600 (passes skipped one at a time): the tip-to-clamp pass 36 %, the
-//! clamp-to-tip pass 22 %, the joint law (Eq. 1, its atan in SIMD lanes) 23 %, libm's `sincos`
-//! 18 % (a SIMD `sincos` bit-identical to libm's was measured slower: it evaluates both
-//! quadrants' kernels).
-//! The tip-to-clamp pass is one chain of dependent operations: each link's `D_k` (a division)
-//! waits on `A_{k+1}`, so each term is written with as few operations after `A_{k+1}` as the
-//! algebra allows and the clamp-to-tip pass as a 2×2 affine map per link. The small-angle
-//! chain's constant mass matrix has no such chain at run time.
+//! **One pass from the tip.** The directions and joint moments are computed a pair of links
+//! ahead of the recursion, inside its loop (`directions`), so that their work fills the
+//! recursion's idle issue slots. The tip's height is then known only at the clamp, so the
+//! part `T` of the tip's load that depends on it (the cable, the body region) is carried
+//! symbolically: `b_k = b⁰_k + T beta_k`, `g_k = g⁰_k + T gamma_k` (both affine in `T`, since
+//! `A_k` does not depend on `b`), and `T` is substituted in the clamp-to-tip pass.
+//!
+//! **Cost** (`cargo bench --bench exact`, one interleaved run): ≈ 2.6× the small-angle RK4 step
+//! at N = 6 and 3.0× at N = 600 (derivative ≈ 176 ns and 15.3 µs, ≈ 25 ns per link). Earlier
+//! versions: 2.95× and 3.16× (210 ns, 17 µs) with separate passes and libm's `sincos`; 3.4×
+//! and 4.15× before the passes were written for latency. Measured on their own (a
+//! micro-benchmark of the recursion at N = 600): the tip-to-clamp recursion ≈ 35 cycles per
+//! link, the clamp-to-tip pass ≈ 12 (both chains of dependent operations: each `D_k`, a
+//! division, waits on `A_{k+1}`; each `a_k` on `a_{k−1}`), the directions and joint laws the
+//! rest (≈ 30 cycles per link); fused, these add up rather than overlap, so the loop is bound
+//! by its operation count, not by the chain. Tried and not kept: blocks of eight links
+//! ahead (slower), a copy compiled per small `N` (5 % at N = 6, but 60 kB more FMU, past its
+//! 1.5 MB budget). The small-angle chain's constant mass matrix has no such chain at run time.
 //! Against Pinocchio's `aba` through its Python binding: ≈ 0.1× its time per evaluation.
 //!
 //! **Generalized torques** `τ_k = S_k − S_{k−1}` with the joint moments
@@ -68,8 +76,8 @@
 use super::cable::CableRegime;
 use super::chain::{Chain, Energies, Layout, Loads, Regimes};
 use super::scalar::{Dual, Scalar};
+use super::sincos::{sincos, sincos2};
 use super::stops::StopRegime;
-use libm::sincos;
 use std::cell::RefCell;
 
 /// The largest link angle `|theta_k|` (rad) of the exact model: a link beyond the vertical folds
@@ -77,8 +85,8 @@ use std::cell::RefCell;
 /// `exact`.
 pub const FOLD_BACK: f64 = std::f64::consts::FRAC_PI_2;
 
-/// Numbers kept per link between the two passes: `sin`, `cos`, `h_x`, `h_y`, `g`.
-const PER_LINK: usize = 5;
+/// Numbers kept per link between the two passes: `sin`, `cos`, `h_x`, `h_y`, `g⁰`, `gamma`.
+const PER_LINK: usize = 6;
 /// The largest `N` whose work buffer lives on the stack.
 const STACK_N: usize = 8;
 
@@ -169,16 +177,23 @@ pub fn derivative(
     chain.robot_rates(x, loads, regimes, &mut dx[lay.y_r()..lay.dim()]);
 }
 
-/// The joint moments `S_i = M_i + stop_i + c0 alpha_dot_i` (N m) into `out[PER_LINK (i−1) + 4]`
-/// for `i = 1 … N−1`, and the dampers' power `c0 Σ alpha_dot_i²` (W).
-trait JointMoments: Scalar {
+/// The scalar operations of the recursion that differ between `f64` and [`Dual`]: two links'
+/// directions and two joints' moments at a time (SIMD pairs for `f64`).
+trait Lanes: Scalar {
+    /// `(sin, cos)` of two angles (rad), lane by lane.
+    fn sin_cos2(a: [Self; 2]) -> ([Self; 2], [Self; 2]);
+
+    /// The joint moments `S_j = M_j + stop_j + c0 alpha_dot_j` (N m) of the `count ≤ BLOCK`
+    /// joints `i0 + 1 …` (1-based; joint `j` bends links `j`, `j + 1`) in lanes `0 … count`,
+    /// and their dampers' power `c0 Σ alpha_dot_j²` (W).
     fn joint_moments(
         chain: &Chain,
         q: &[Self],
         w: &[Self],
         regimes: Option<&Regimes>,
-        work: &mut [Self],
-    ) -> Self;
+        i0: usize,
+        count: usize,
+    ) -> ([Self; BLOCK], Self);
 }
 
 /// The regime of joint `i`'s stop: frozen, or its sign test at `alpha`.
@@ -190,56 +205,62 @@ fn stop_regime(chain: &Chain, regimes: Option<&Regimes>, i: usize, alpha: f64) -
     }
 }
 
-impl JointMoments for f64 {
+impl Lanes for f64 {
+    #[inline(always)]
+    fn sin_cos2(a: [f64; 2]) -> ([f64; 2], [f64; 2]) {
+        sincos2(a)
+    }
+
     #[inline(always)]
     fn joint_moments(
         chain: &Chain,
         q: &[f64],
         w: &[f64],
         regimes: Option<&Regimes>,
-        work: &mut [f64],
-    ) -> f64 {
-        const L: usize = 8;
-        let n = chain.links();
-        let (joints, stops, c0) = (chain.joints(), chain.stops(), chain.c0());
-        let mut power = 0.0;
-        let mut i = 0; // 0-based first joint of the block; joint i + 1 bends links i + 1, i + 2
-        while i < n - 1 {
-            let count = (n - 1 - i).min(L);
-            let mut alpha = [0.0; L];
-            for j in 0..count {
-                alpha[j] = q[i + j + 2] - q[i + j + 1];
-            }
-            let m = joints.torques::<L>(i, count, &alpha);
-            for j in 0..count {
-                let ij = i + j;
-                let alpha_dot = w[ij + 2] - w[ij + 1];
-                let damping = c0 * alpha_dot;
-                power += damping * alpha_dot;
-                let mut s = m[j] + damping;
-                if stops.any() {
-                    s += stops.torque_in(stop_regime(chain, regimes, ij, alpha[j]), ij, alpha[j]);
-                }
-                work[PER_LINK * ij + 4] = s;
-            }
-            i += count;
+        i0: usize,
+        count: usize,
+    ) -> ([f64; BLOCK], f64) {
+        let (stops, c0) = (chain.stops(), chain.c0());
+        let mut alpha = [0.0; BLOCK];
+        for j in 0..count {
+            alpha[j] = q[i0 + j + 2] - q[i0 + j + 1];
         }
-        power
+        let m = chain.joints().torques::<BLOCK>(i0, count, &alpha);
+        let (mut out, mut power) = ([0.0; BLOCK], 0.0);
+        for j in 0..count {
+            let i = i0 + j;
+            let alpha_dot = w[i + 2] - w[i + 1];
+            let damping = c0 * alpha_dot;
+            power += damping * alpha_dot;
+            out[j] = m[j] + damping;
+            if stops.any() {
+                out[j] += stops.torque_in(stop_regime(chain, regimes, i, alpha[j]), i, alpha[j]);
+            }
+        }
+        (out, power)
     }
 }
 
-impl JointMoments for Dual {
+impl Lanes for Dual {
+    #[inline(always)]
+    fn sin_cos2(a: [Dual; 2]) -> ([Dual; 2], [Dual; 2]) {
+        let (s0, c0) = a[0].sin_cos();
+        let (s1, c1) = a[1].sin_cos();
+        ([s0, s1], [c0, c1])
+    }
+
     fn joint_moments(
         chain: &Chain,
         q: &[Dual],
         w: &[Dual],
         regimes: Option<&Regimes>,
-        work: &mut [Dual],
-    ) -> Dual {
-        let n = chain.links();
+        i0: usize,
+        count: usize,
+    ) -> ([Dual; BLOCK], Dual) {
         let (stops, c0) = (chain.stops(), Dual::c(chain.c0()));
-        let mut power = Dual::c(0.0);
-        for i in 0..n - 1 {
+        let (mut out, mut power) = ([Dual::c(0.0); BLOCK], Dual::c(0.0));
+        for (j, o) in out.iter_mut().enumerate().take(count) {
+            let i = i0 + j;
             let alpha = q[i + 2] - q[i + 1];
             let alpha_dot = w[i + 2] - w[i + 1];
             let law = chain.joint(i);
@@ -254,9 +275,145 @@ impl JointMoments for Dual {
             }
             let damping = c0 * alpha_dot;
             power = power + damping * alpha_dot;
-            work[PER_LINK * i + 4] = s + damping;
+            *o = s + damping;
         }
-        power
+        (out, power)
+    }
+}
+
+/// Links per block of [`directions`]: a SIMD pair of directions and of joint laws (blocks of
+/// eight, their arctangents as four pairs, measured slower: the recursion then waits longer
+/// for its first block).
+const BLOCK: usize = 2;
+
+/// The sums the directions feed: `Σ sin theta_k`, `Σ cos theta_k omega_k` and the dampers'
+/// power (W).
+struct Sums<S> {
+    s: S,
+    cw: S,
+    power: S,
+}
+
+/// The directions and proximal joint moments of links `lo … hi` (`hi − lo < BLOCK`) into their
+/// slots of `work`: `sin`, `cos`, and in the `gamma` slot the moment of the joint each link
+/// hangs from (joint `k − 1`; for link 1 the clamp's spring, `S_0 = −tau_gnd`).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn directions<S: Lanes>(
+    chain: &Chain,
+    q: &[S],
+    w: &[S],
+    regimes: Option<&Regimes>,
+    tau_gnd: S,
+    lo: usize,
+    hi: usize,
+    work: &mut [S],
+    sums: &mut Sums<S>,
+) {
+    let mut k = lo;
+    while k <= hi {
+        let pair = k < hi;
+        let (sn, cs) = S::sin_cos2([q[k], q[if pair { k + 1 } else { k }]]);
+        for j in 0..1 + usize::from(pair) {
+            let b = PER_LINK * (k + j - 1);
+            (work[b], work[b + 1]) = (sn[j], cs[j]);
+            sums.s = sums.s + sn[j];
+            sums.cw = sums.cw + cs[j] * w[k + j];
+        }
+        k += 2;
+    }
+    // joints lo − 1 … hi − 1 (1-based), those that exist: 0-based from i0
+    let first = lo.max(2);
+    if first <= hi {
+        let i0 = first - 2;
+        let (m, p) = S::joint_moments(chain, q, w, regimes, i0, hi + 1 - first);
+        for (j, mj) in m.iter().enumerate().take(hi + 1 - first) {
+            work[PER_LINK * (first + j - 1) + 5] = *mj;
+        }
+        sums.power = sums.power + p;
+    }
+    if lo == 1 {
+        work[5] = -tau_gnd;
+    }
+}
+
+/// The tip-to-clamp recursion's running values at node `k − 1`: the articulated mass `A_k`
+/// (kg, symmetric 2×2) and the bias `b_k = b⁰_k + T beta_k` (N), split by the part `T` of the
+/// tip's downward load that waits on the tip's height (the cable and the body region), so
+/// the pass need not wait for every link's sine before it starts.
+struct Articulated<S> {
+    axx: S,
+    axy: S,
+    ayy: S,
+    bx: S,
+    by: S,
+    beta_x: S,
+    beta_y: S,
+}
+
+/// The constants of a link: `l`, `m`, `(m l/2)`, `J + m l²/4` and the weight `−m g`.
+#[derive(Clone, Copy)]
+struct Link {
+    l: f64,
+    m: f64,
+    ml2: f64,
+    d0: f64,
+    wy: f64,
+}
+
+impl<S: Scalar> Articulated<S> {
+    /// From link `k` (direction `(s, co)`, rate `om`, generalized torque `tau`) to node
+    /// `k − 1`: `A_k`, `b_k`, and into `out` the link's `h_k` and the two parts of `g_k`
+    /// (`g⁰_k`, `gamma_k`: `g_k = g⁰_k + T gamma_k`).
+    ///
+    /// The pass's critical path runs through `A` alone: each term is written with as few
+    /// dependent operations on `A` as the algebra allows, the direction's own products off it.
+    /// `u = (−s, c)`, `e = (c, s)`.
+    #[inline(always)]
+    fn link(&mut self, k: &Link, s: S, co: S, om: S, tau: S, out: &mut [S]) {
+        let c = S::c;
+        let Articulated {
+            axx,
+            axy,
+            ayy,
+            bx,
+            by,
+            beta_x,
+            beta_y,
+        } = *self;
+        let l = k.l;
+        let om2 = om * om;
+        let (ls, lc) = (c(l) * s, c(l) * co);
+        let (l2ss, l2cc, l2sc2) = (ls * ls, lc * lc, c(2.0) * ls * lc);
+        // P u with P = (m l/2) I + l A
+        let pux = (axy * lc - axx * ls) - c(k.ml2) * s;
+        let puy = (ayy * lc - axy * ls) + c(k.ml2) * co;
+        // D_k = J + m l²/4 + l² uᵀA u, uᵀA u = axx s² − 2 axy s c + ayy c²
+        let d = (c(k.d0) + axx * l2ss) + (ayy * l2cc - axy * l2sc2);
+        // uᵀA e and P e
+        let uae = (axy * co - axx * s) * co + (ayy * co - axy * s) * s;
+        let pex = (axx * lc + axy * ls) + c(k.ml2) * co;
+        let pey = (axy * lc + ayy * ls) + c(k.ml2) * s;
+        // g_k D_k = τ − (l/2)(uᵀ(2 b − w) − 2 l ω² uᵀA e), uᵀ(2 b − w) = −2 s bx + 2 c by − c wy
+        let g_num = (tau + c(0.5 * l * k.wy) * co + c(l * l) * om2 * uae) + (ls * bx - lc * by);
+        let gamma_num = ls * beta_x - lc * beta_y;
+        // one division per link (its latency is on the critical path; the products it
+        // scales are ready before it is)
+        let inv_d = c(1.0) / d;
+        let (qxx, qxy, qyy) = (pux * pux, pux * puy, puy * puy);
+        let (g0, gamma) = (g_num * inv_d, gamma_num * inv_d);
+        out[2] = pux * inv_d;
+        out[3] = puy * inv_d;
+        out[4] = g0;
+        out[5] = gamma;
+        // A_k = m I + A_{k+1} − (P u)(P u)ᵀ / D_k,  b_k = (P u) g_k − ω² P e + b_{k+1} − w
+        self.axx = (c(k.m) + axx) - qxx * inv_d;
+        self.axy = axy - qxy * inv_d;
+        self.ayy = (c(k.m) + ayy) - qyy * inv_d;
+        self.bx = (bx - om2 * pex) + pux * g0;
+        self.by = (by - (om2 * pey + c(k.wy))) + puy * g0;
+        self.beta_x = beta_x + pux * gamma;
+        self.beta_y = beta_y + puy * gamma;
     }
 }
 
@@ -264,7 +421,7 @@ impl JointMoments for Dual {
 /// the sign tests at the values), `dx` written whole; `work` holds `PER_LINK N` scalars.
 #[allow(private_bounds)]
 #[inline(always)]
-pub fn derivative_generic<S: JointMoments>(
+pub fn derivative_generic<S: Lanes>(
     chain: &Chain,
     x: &[S],
     u: Inputs<S>,
@@ -276,21 +433,76 @@ pub fn derivative_generic<S: JointMoments>(
     let lay = Layout { n };
     let c = S::c;
     let (l, m, j, g) = (chain.l(), chain.m(), chain.j(), chain.g());
+    let link = Link {
+        l,
+        m,
+        ml2: 0.5 * m * l,
+        d0: j + 0.25 * m * l * l,
+        wy: -m * g,
+    };
     let q = &x[..=n];
     let w = &x[lay.v()..lay.v() + n + 1];
-    // (1) the links' directions and the tip's height and velocity
-    let (mut sum_s, mut sum_cw) = (c(0.0), c(0.0));
-    for k in 1..=n {
-        let (s, co) = q[k].sin_cos();
-        work[PER_LINK * (k - 1)] = s;
-        work[PER_LINK * (k - 1) + 1] = co;
-        sum_s = sum_s + s;
-        sum_cw = sum_cw + co * w[k];
+    // the clamp's springs about the anchor (Eq. 15), through the clamp's own law
+    let (f_s, tau_gnd) = chain
+        .ground_springs()
+        .clamp_forces(q[0], q[1], u.y_base, u.theta_base);
+    // (1) from the tip to the clamp, two links at a time: their directions, the moments of
+    // their proximal joints (Eq. 1, end stops, damping), and the recursion
+    // F_k = A_k a_{k−1} + b_k with b_k affine in the tip's height-dependent load. The
+    // directions and joint laws wait on nothing, so they run in the recursion's latency.
+    let mut art = Articulated {
+        axx: c(0.0),
+        axy: c(0.0),
+        ayy: c(0.0),
+        bx: c(0.0),
+        by: u.t_r,
+        beta_x: c(0.0),
+        beta_y: c(1.0),
+    };
+    // The recursion runs a block of links behind their directions and joint moments
+    // ([`directions`]): their latency (the atan's divisions, the polynomials) is then off its
+    // critical path, and their work fills its idle issue slots.
+    let mut sums = Sums {
+        s: c(0.0),
+        cw: c(0.0),
+        power: c(0.0),
+    };
+    let blocks = n.div_ceil(BLOCK);
+    let block = |b: usize| (n.saturating_sub(BLOCK * (b + 1)) + 1, n - BLOCK * b);
+    let (lo, hi) = block(0);
+    directions(chain, q, w, regimes, tau_gnd, lo, hi, work, &mut sums);
+    // τ_k = S_k − S_{k−1}: S_N is −M_r (Eq. 12)
+    let mut s_distal = -u.m_r;
+    for b in 0..blocks {
+        if b + 1 < blocks {
+            let (lo, hi) = block(b + 1);
+            directions(chain, q, w, regimes, tau_gnd, lo, hi, work, &mut sums);
+        }
+        let (lo, hi) = block(b);
+        for k in (lo..=hi).rev() {
+            let base = PER_LINK * (k - 1);
+            let (s, co, s_prox) = (work[base], work[base + 1], work[base + 5]);
+            art.link(
+                &link,
+                s,
+                co,
+                w[k],
+                s_distal - s_prox,
+                &mut work[base..base + PER_LINK],
+            );
+            s_distal = s_prox;
+        }
     }
+    let Sums {
+        s: sum_s,
+        cw: sum_cw,
+        power,
+    } = sums;
     let y_tip = q[0] + c(l) * sum_s;
     let v_tip = w[0] + c(l) * sum_cw;
-    // (2) the tip's downward loads: T_r, the cable (Eq. 14), the body region (along −y)
-    let mut t_tip = u.t_r;
+    // (2) the tip's downward loads that wait on its height: the cable (Eq. 14), the body
+    // region (along −y)
+    let mut t_tip = c(0.0);
     let (mut dv_m, mut dissipation) = (c(0.0), c(0.0));
     let (y_m, v_m) = (x[lay.y_m()], x[lay.v_m()]);
     if let Some(imp) = chain.impactor() {
@@ -329,78 +541,18 @@ pub fn derivative_generic<S: JointMoments>(
             dv_h = f_c / c(ct.m_h);
         }
     }
-    // (3) the joint moments S_i (Eq. 1, end stops, damping) into the g slots
-    let power = S::joint_moments(chain, q, w, regimes, work);
-    // the clamp's springs about the anchor (Eq. 15), through the clamp's own law
-    let (f_s, tau_gnd) = chain
-        .ground_springs()
-        .clamp_forces(q[0], q[1], u.y_base, u.theta_base);
-    // (4) from the tip to the clamp: F_k = A_k a_{k−1} + b_k
-    let (half_l, ml2) = (0.5 * l, 0.5 * m * l);
-    let d0 = c(j + 0.25 * m * l * l);
-    let (mut axx, mut axy, mut ayy) = (c(0.0), c(0.0), c(0.0));
-    let (mut bx, mut by) = (c(0.0), t_tip);
-    let wy = c(-m * g);
-    for k in (1..=n).rev() {
-        let base = PER_LINK * (k - 1);
-        let (s, co) = (work[base], work[base + 1]);
-        let om = w[k];
-        let om2 = om * om;
-        // τ_k = S_k − S_{k−1}, plus the clamp's spring on link 1 and M_r on link N
-        let mut tau = if k < n { work[base + 4] } else { -u.m_r };
-        if k > 1 {
-            tau = tau - work[base - PER_LINK + 4];
-        } else {
-            tau = tau + tau_gnd;
-        }
-        // The recursion's critical path runs through A (and b): each of its terms below is
-        // written as few dependent operations on A as the algebra allows, the direction's own
-        // products (l s, l c, l² s², …) off that path. u = (−s, c), e = (c, s).
-        let (ls, lc) = (c(l) * s, c(l) * co);
-        let (l2ss, l2cc, l2sc2) = (ls * ls, lc * lc, c(2.0) * ls * lc);
-        // P u with P = (m l/2) I + l A
-        let pux = (axy * lc - axx * ls) - c(ml2) * s;
-        let puy = (ayy * lc - axy * ls) + c(ml2) * co;
-        // D_k = J + m l²/4 + l² uᵀA u, uᵀA u = axx s² − 2 axy s c + ayy c²
-        let d = (d0 + axx * l2ss) + (ayy * l2cc - axy * l2sc2);
-        // uᵀA e and P e
-        let uae = (axy * co - axx * s) * co + (ayy * co - axy * s) * s;
-        let pex = (axx * lc + axy * ls) + c(ml2) * co;
-        let pey = (axy * lc + ayy * ls) + c(ml2) * s;
-        // g_k D_k = τ − (l/2)(uᵀ(2 b − w) − 2 l ω² uᵀA e), uᵀ(2 b − w) = −2 s bx + 2 c by − c wy
-        let g_num = (tau + c(half_l) * co * wy + c(l * l) * om2 * uae) + (ls * bx - lc * by);
-        // one division per link (its latency is on the recursion's critical path; the
-        // products it scales are ready before it is)
-        let inv_d = c(1.0) / d;
-        let (qxx, qxy, qyy) = (pux * pux, pux * puy, puy * puy);
-        let gk = g_num * inv_d;
-        work[base + 2] = pux * inv_d;
-        work[base + 3] = puy * inv_d;
-        work[base + 4] = gk;
-        // A_k = m I + A_{k+1} − (P u)(P u)ᵀ / D_k,  b_k = (P u) g_k − ω² P e + b_{k+1} − w
-        axx = (c(m) + axx) - qxx * inv_d;
-        axy = axy - qxy * inv_d;
-        ayy = (c(m) + ayy) - qyy * inv_d;
-        bx = (bx - om2 * pex) + pux * gk;
-        by = (by - (om2 * pey + wy)) + puy * gk;
-    }
-    // (5) the clamp's slider: massless, x held, its spring balancing F_1,y
-    let yl_dd = (f_s - by) / ayy;
+    // (3) the clamp's slider: massless, x held, its spring balancing F_1,y
+    let yl_dd = (f_s - (art.by + t_tip * art.beta_y)) / art.ayy;
     let (dpv, dext) = dx.split_at_mut(lay.y_m());
     let (dq, acc) = dpv.split_at_mut(n + 1);
     dq.copy_from_slice(w);
     acc[0] = yl_dd;
-    // (6) from the clamp to the tip: θ̈_k = g_k − h_kᵀ a_{k−1}
+    // (4) from the clamp to the tip: θ̈_k = g_k − h_kᵀ a_{k−1}
     let (mut ax, mut ay) = (c(0.0), yl_dd);
     for k in 1..=n {
         let base = PER_LINK * (k - 1);
-        let (s, co, hx, hy, gk) = (
-            work[base],
-            work[base + 1],
-            work[base + 2],
-            work[base + 3],
-            work[base + 4],
-        );
+        let (s, co, hx, hy) = (work[base], work[base + 1], work[base + 2], work[base + 3]);
+        let gk = work[base + 4] + t_tip * work[base + 5];
         acc[k] = gk - (hx * ax + hy * ay);
         // a_k = a_{k−1} + l (θ̈_k u_k − ω_k² e_k) with θ̈_k substituted: a 2×2 affine map of
         // a_{k−1} whose coefficients wait on nothing, so the pass's dependent chain per link
@@ -412,7 +564,7 @@ pub fn derivative_generic<S: JointMoments>(
         let (tyx, tyy) = (-(lc * hx), c(1.0) - lc * hy);
         (ax, ay) = ((txx * ax + txy * ay) + cx, (tyx * ax + tyy * ay) + cy);
     }
-    // (7) the bodies on the tip and the energy budget's quadratures
+    // (5) the bodies on the tip and the energy budget's quadratures
     dext[0] = if chain.impactor().is_some() {
         v_m
     } else {
@@ -427,7 +579,6 @@ pub fn derivative_generic<S: JointMoments>(
         *d = c(0.0);
     }
 }
-
 /// `J · (dx, du)` by one dual evaluation: `out` gets the tangents when given, and the
 /// returned value is `⟨w, J · (dx, du)⟩` when `w` is given (0 otherwise).
 #[allow(clippy::too_many_arguments)]
