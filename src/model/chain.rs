@@ -389,7 +389,7 @@ impl Chain {
         (&self.mass_diag, self.mass_off)
     }
 
-    /// Solves `M_p x = b` in place with the precomputed [`MassSolver`] (O(N), no allocation).
+    /// Solves `M_p x = b` in place with the precomputed `MassSolver` (O(N), no allocation).
     #[inline]
     pub fn solve_mass(&self, b: &mut [f64]) {
         self.solve_mass_n(self.n, b)

@@ -36,21 +36,21 @@
 //! The clamp's slider is massless and holds `x` rigidly: `a_0 = (0, ÿ_l)` and its spring balances
 //! `F_1`'s vertical part, `ÿ_l = (F_s − b_1,y)/A_1,yy`, `F_s = −k_gnd_l (y_l − y_base)`; then
 //! the accelerations follow from the clamp to the tip. Six numbers per link are kept between
-//! the two passes; one evaluation costs one `sincos` ([`super::sincos`], SIMD pairs) and one
+//! the passes; one evaluation costs one `sincos` ([`super::sincos`], SIMD pairs) and one
 //! joint law per link and allocates nothing (a stack buffer for `N ≤ 8`, else a buffer per
 //! thread, grown once).
 //!
-//! **One pass from the tip.** The directions and joint moments are computed a pair of links
-//! ahead of the recursion, inside its loop (`directions`), so that their work fills the
-//! recursion's idle issue slots. The tip's height is then known only at the clamp, so the
-//! part `T` of the tip's load that depends on it (the cable, the body region) is carried
-//! symbolically: `b_k = b⁰_k + T beta_k`, `g_k = g⁰_k + T gamma_k` (both affine in `T`, since
-//! `A_k` does not depend on `b`), and `T` is substituted in the clamp-to-tip pass.
+//! **Passes.** The links' directions first, two at a time ([`super::sincos`]), which also give
+//! the tip's height and so its loads; then one pass from the tip to the clamp in which each
+//! link's proximal joint moment is computed a pair of links ahead of the recursion
+//! (`proximal_moments`), so that its work fills the recursion's idle issue slots; then the
+//! pass from the clamp to the tip.
 //!
-//! **Cost** (`cargo bench --bench exact`, one interleaved run): ≈ 2.6× the small-angle RK4 step
-//! at N = 6 and 3.0× at N = 600 (derivative ≈ 176 ns and 15.3 µs, ≈ 25 ns per link). Earlier
-//! versions: 2.95× and 3.16× (210 ns, 17 µs) with separate passes and libm's `sincos`; 3.4×
-//! and 4.15× before the passes were written for latency. Measured on their own (a
+//! **Cost** (`cargo bench --bench exact`, one interleaved run): ≈ 2.3× the small-angle RK4 step
+//! at N = 6 and 2.9× at N = 600 (derivative ≈ 163 ns and 15–16 µs, ≈ 25 ns per link). Earlier
+//! versions: 2.6× and 3.0× with the directions inside the pass from the tip (the tip's load
+//! then carried as `b⁰ + T beta`, a pair of extra recursions); 2.95× and 3.16× with libm's
+//! `sincos`; 3.4× and 4.15× before the passes were written for latency. Measured on their own (a
 //! micro-benchmark of the recursion at N = 600): the tip-to-clamp recursion ≈ 35 cycles per
 //! link, the clamp-to-tip pass ≈ 12 (both chains of dependent operations: each `D_k`, a
 //! division, waits on `A_{k+1}`; each `a_k` on `a_{k−1}`), the directions and joint laws the
@@ -85,7 +85,8 @@ use std::cell::RefCell;
 /// `exact`.
 pub const FOLD_BACK: f64 = std::f64::consts::FRAC_PI_2;
 
-/// Numbers kept per link between the two passes: `sin`, `cos`, `h_x`, `h_y`, `g⁰`, `gamma`.
+/// Numbers kept per link between the passes: `sin`, `cos`, `h_x`, `h_y`, `g`, and the moment
+/// `S_{k−1}` of the joint it hangs from.
 const PER_LINK: usize = 6;
 /// The largest `N` whose work buffer lives on the stack.
 const STACK_N: usize = 8;
@@ -281,25 +282,17 @@ impl Lanes for Dual {
     }
 }
 
-/// Links per block of [`directions`]: a SIMD pair of directions and of joint laws (blocks of
+/// Links per block of `proximal_moments`: a SIMD pair of directions and of joint laws (blocks of
 /// eight, their arctangents as four pairs, measured slower: the recursion then waits longer
 /// for its first block).
 const BLOCK: usize = 2;
 
-/// The sums the directions feed: `Σ sin theta_k`, `Σ cos theta_k omega_k` and the dampers'
-/// power (W).
-struct Sums<S> {
-    s: S,
-    cw: S,
-    power: S,
-}
-
-/// The directions and proximal joint moments of links `lo … hi` (`hi − lo < BLOCK`) into their
-/// slots of `work`: `sin`, `cos`, and in the `gamma` slot the moment of the joint each link
-/// hangs from (joint `k − 1`; for link 1 the clamp's spring, `S_0 = −tau_gnd`).
+/// The moments of the joints links `lo … hi` hang from (`hi − lo < BLOCK`; joint `k − 1` for
+/// link `k`, and for link 1 the clamp's spring, `S_0 = −tau_gnd`) into their last slot of
+/// `work`; returns their dampers' power (W).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn directions<S: Lanes>(
+fn proximal_moments<S: Lanes>(
     chain: &Chain,
     q: &[S],
     w: &[S],
@@ -308,20 +301,8 @@ fn directions<S: Lanes>(
     lo: usize,
     hi: usize,
     work: &mut [S],
-    sums: &mut Sums<S>,
-) {
-    let mut k = lo;
-    while k <= hi {
-        let pair = k < hi;
-        let (sn, cs) = S::sin_cos2([q[k], q[if pair { k + 1 } else { k }]]);
-        for j in 0..1 + usize::from(pair) {
-            let b = PER_LINK * (k + j - 1);
-            (work[b], work[b + 1]) = (sn[j], cs[j]);
-            sums.s = sums.s + sn[j];
-            sums.cw = sums.cw + cs[j] * w[k + j];
-        }
-        k += 2;
-    }
+) -> S {
+    let mut power = S::c(0.0);
     // joints lo − 1 … hi − 1 (1-based), those that exist: 0-based from i0
     let first = lo.max(2);
     if first <= hi {
@@ -330,25 +311,22 @@ fn directions<S: Lanes>(
         for (j, mj) in m.iter().enumerate().take(hi + 1 - first) {
             work[PER_LINK * (first + j - 1) + 5] = *mj;
         }
-        sums.power = sums.power + p;
+        power = p;
     }
     if lo == 1 {
         work[5] = -tau_gnd;
     }
+    power
 }
 
 /// The tip-to-clamp recursion's running values at node `k − 1`: the articulated mass `A_k`
-/// (kg, symmetric 2×2) and the bias `b_k = b⁰_k + T beta_k` (N), split by the part `T` of the
-/// tip's downward load that waits on the tip's height (the cable and the body region), so
-/// the pass need not wait for every link's sine before it starts.
+/// (kg, symmetric 2×2) and the bias `b_k` (N).
 struct Articulated<S> {
     axx: S,
     axy: S,
     ayy: S,
     bx: S,
     by: S,
-    beta_x: S,
-    beta_y: S,
 }
 
 /// The constants of a link: `l`, `m`, `(m l/2)`, `J + m l²/4` and the weight `−m g`.
@@ -363,8 +341,7 @@ struct Link {
 
 impl<S: Scalar> Articulated<S> {
     /// From link `k` (direction `(s, co)`, rate `om`, generalized torque `tau`) to node
-    /// `k − 1`: `A_k`, `b_k`, and into `out` the link's `h_k` and the two parts of `g_k`
-    /// (`g⁰_k`, `gamma_k`: `g_k = g⁰_k + T gamma_k`).
+    /// `k − 1`: `A_k`, `b_k`, and into `out` the link's `h_k` and `g_k`.
     ///
     /// The pass's critical path runs through `A` alone: each term is written with as few
     /// dependent operations on `A` as the algebra allows, the direction's own products off it.
@@ -378,8 +355,6 @@ impl<S: Scalar> Articulated<S> {
             ayy,
             bx,
             by,
-            beta_x,
-            beta_y,
         } = *self;
         let l = k.l;
         let om2 = om * om;
@@ -396,24 +371,20 @@ impl<S: Scalar> Articulated<S> {
         let pey = (axy * lc + ayy * ls) + c(k.ml2) * s;
         // g_k D_k = τ − (l/2)(uᵀ(2 b − w) − 2 l ω² uᵀA e), uᵀ(2 b − w) = −2 s bx + 2 c by − c wy
         let g_num = (tau + c(0.5 * l * k.wy) * co + c(l * l) * om2 * uae) + (ls * bx - lc * by);
-        let gamma_num = ls * beta_x - lc * beta_y;
         // one division per link (its latency is on the critical path; the products it
         // scales are ready before it is)
         let inv_d = c(1.0) / d;
         let (qxx, qxy, qyy) = (pux * pux, pux * puy, puy * puy);
-        let (g0, gamma) = (g_num * inv_d, gamma_num * inv_d);
+        let g0 = g_num * inv_d;
         out[2] = pux * inv_d;
         out[3] = puy * inv_d;
         out[4] = g0;
-        out[5] = gamma;
         // A_k = m I + A_{k+1} − (P u)(P u)ᵀ / D_k,  b_k = (P u) g_k − ω² P e + b_{k+1} − w
         self.axx = (c(k.m) + axx) - qxx * inv_d;
         self.axy = axy - qxy * inv_d;
         self.ayy = (c(k.m) + ayy) - qyy * inv_d;
         self.bx = (bx - om2 * pex) + pux * g0;
         self.by = (by - (om2 * pey + c(k.wy))) + puy * g0;
-        self.beta_x = beta_x + pux * gamma;
-        self.beta_y = beta_y + puy * gamma;
     }
 }
 
@@ -446,63 +417,24 @@ pub fn derivative_generic<S: Lanes>(
     let (f_s, tau_gnd) = chain
         .ground_springs()
         .clamp_forces(q[0], q[1], u.y_base, u.theta_base);
-    // (1) from the tip to the clamp, two links at a time: their directions, the moments of
-    // their proximal joints (Eq. 1, end stops, damping), and the recursion
-    // F_k = A_k a_{k−1} + b_k with b_k affine in the tip's height-dependent load. The
-    // directions and joint laws wait on nothing, so they run in the recursion's latency.
-    let mut art = Articulated {
-        axx: c(0.0),
-        axy: c(0.0),
-        ayy: c(0.0),
-        bx: c(0.0),
-        by: u.t_r,
-        beta_x: c(0.0),
-        beta_y: c(1.0),
-    };
-    // The recursion runs a block of links behind their directions and joint moments
-    // ([`directions`]): their latency (the atan's divisions, the polynomials) is then off its
-    // critical path, and their work fills its idle issue slots.
-    let mut sums = Sums {
-        s: c(0.0),
-        cw: c(0.0),
-        power: c(0.0),
-    };
-    let blocks = n.div_ceil(BLOCK);
-    let block = |b: usize| (n.saturating_sub(BLOCK * (b + 1)) + 1, n - BLOCK * b);
-    let (lo, hi) = block(0);
-    directions(chain, q, w, regimes, tau_gnd, lo, hi, work, &mut sums);
-    // τ_k = S_k − S_{k−1}: S_N is −M_r (Eq. 12)
-    let mut s_distal = -u.m_r;
-    for b in 0..blocks {
-        if b + 1 < blocks {
-            let (lo, hi) = block(b + 1);
-            directions(chain, q, w, regimes, tau_gnd, lo, hi, work, &mut sums);
+    // (1) the links' directions, two at a time, and the tip's height and velocity
+    let (mut sum_s, mut sum_cw) = (c(0.0), c(0.0));
+    let mut k = 1;
+    while k <= n {
+        let pair = k < n;
+        let (sn, cs) = S::sin_cos2([q[k], q[if pair { k + 1 } else { k }]]);
+        for j in 0..1 + usize::from(pair) {
+            let b = PER_LINK * (k + j - 1);
+            (work[b], work[b + 1]) = (sn[j], cs[j]);
+            sum_s = sum_s + sn[j];
+            sum_cw = sum_cw + cs[j] * w[k + j];
         }
-        let (lo, hi) = block(b);
-        for k in (lo..=hi).rev() {
-            let base = PER_LINK * (k - 1);
-            let (s, co, s_prox) = (work[base], work[base + 1], work[base + 5]);
-            art.link(
-                &link,
-                s,
-                co,
-                w[k],
-                s_distal - s_prox,
-                &mut work[base..base + PER_LINK],
-            );
-            s_distal = s_prox;
-        }
+        k += 2;
     }
-    let Sums {
-        s: sum_s,
-        cw: sum_cw,
-        power,
-    } = sums;
     let y_tip = q[0] + c(l) * sum_s;
     let v_tip = w[0] + c(l) * sum_cw;
-    // (2) the tip's downward loads that wait on its height: the cable (Eq. 14), the body
-    // region (along −y)
-    let mut t_tip = c(0.0);
+    // (2) the tip's downward loads: T_r, the cable (Eq. 14), the body region (along −y)
+    let mut t_tip = u.t_r;
     let (mut dv_m, mut dissipation) = (c(0.0), c(0.0));
     let (y_m, v_m) = (x[lay.y_m()], x[lay.v_m()]);
     if let Some(imp) = chain.impactor() {
@@ -541,18 +473,54 @@ pub fn derivative_generic<S: Lanes>(
             dv_h = f_c / c(ct.m_h);
         }
     }
-    // (3) the clamp's slider: massless, x held, its spring balancing F_1,y
-    let yl_dd = (f_s - (art.by + t_tip * art.beta_y)) / art.ayy;
+    // (3) from the tip to the clamp: F_k = A_k a_{k−1} + b_k, the moments of the joints
+    // (Eq. 1, end stops, damping) a pair of links ahead of the recursion: they wait on
+    // nothing, so their work fills the recursion's idle issue slots
+    let mut art = Articulated {
+        axx: c(0.0),
+        axy: c(0.0),
+        ayy: c(0.0),
+        bx: c(0.0),
+        by: t_tip,
+    };
+    let blocks = n.div_ceil(BLOCK);
+    let block = |b: usize| (n.saturating_sub(BLOCK * (b + 1)) + 1, n - BLOCK * b);
+    let (lo, hi) = block(0);
+    let mut power = proximal_moments(chain, q, w, regimes, tau_gnd, lo, hi, work);
+    // τ_k = S_k − S_{k−1}: S_N is −M_r (Eq. 12)
+    let mut s_distal = -u.m_r;
+    for b in 0..blocks {
+        if b + 1 < blocks {
+            let (lo, hi) = block(b + 1);
+            power = power + proximal_moments(chain, q, w, regimes, tau_gnd, lo, hi, work);
+        }
+        let (lo, hi) = block(b);
+        for k in (lo..=hi).rev() {
+            let base = PER_LINK * (k - 1);
+            let (s, co, s_prox) = (work[base], work[base + 1], work[base + 5]);
+            art.link(
+                &link,
+                s,
+                co,
+                w[k],
+                s_distal - s_prox,
+                &mut work[base..base + PER_LINK],
+            );
+            s_distal = s_prox;
+        }
+    }
+    // (4) the clamp's slider: massless, x held, its spring balancing F_1,y
+    let yl_dd = (f_s - art.by) / art.ayy;
     let (dpv, dext) = dx.split_at_mut(lay.y_m());
     let (dq, acc) = dpv.split_at_mut(n + 1);
     dq.copy_from_slice(w);
     acc[0] = yl_dd;
-    // (4) from the clamp to the tip: θ̈_k = g_k − h_kᵀ a_{k−1}
+    // (5) from the clamp to the tip: θ̈_k = g_k − h_kᵀ a_{k−1}
     let (mut ax, mut ay) = (c(0.0), yl_dd);
     for k in 1..=n {
         let base = PER_LINK * (k - 1);
         let (s, co, hx, hy) = (work[base], work[base + 1], work[base + 2], work[base + 3]);
-        let gk = work[base + 4] + t_tip * work[base + 5];
+        let gk = work[base + 4];
         acc[k] = gk - (hx * ax + hy * ay);
         // a_k = a_{k−1} + l (θ̈_k u_k − ω_k² e_k) with θ̈_k substituted: a 2×2 affine map of
         // a_{k−1} whose coefficients wait on nothing, so the pass's dependent chain per link
@@ -564,7 +532,7 @@ pub fn derivative_generic<S: Lanes>(
         let (tyx, tyy) = (-(lc * hx), c(1.0) - lc * hy);
         (ax, ay) = ((txx * ax + txy * ay) + cx, (tyx * ax + tyy * ay) + cy);
     }
-    // (5) the bodies on the tip and the energy budget's quadratures
+    // (6) the bodies on the tip and the energy budget's quadratures
     dext[0] = if chain.impactor().is_some() {
         v_m
     } else {

@@ -236,7 +236,7 @@ impl Platform {
         }
     }
 
-    /// Where cargo puts the library built by [`Platform::build_command`] under `target_dir`.
+    /// Where cargo puts the library built by [`Toolchain::build_command`] under `target_dir`.
     pub fn built_library(self, target_dir: &Path) -> PathBuf {
         target_dir
             .join(self.rust_target())
