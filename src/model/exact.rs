@@ -54,11 +54,11 @@
 //! micro-benchmark of the recursion at N = 600): the tip-to-clamp recursion ≈ 35 cycles per
 //! link, the clamp-to-tip pass ≈ 12 (both chains of dependent operations: each `D_k`, a
 //! division, waits on `A_{k+1}`; each `a_k` on `a_{k−1}`), the directions and joint laws the
-//! rest (≈ 30 cycles per link); fused, these add up rather than overlap, so the loop is bound
-//! by its operation count, not by the chain. Tried and not kept: blocks of eight links
-//! ahead (slower), a copy compiled per small `N` (5 % at N = 6, but 60 kB more FMU, past its
-//! 1.5 MB budget). The small-angle chain's constant mass matrix has no such chain at run time.
-//! Against Pinocchio's `aba` through its Python binding: ≈ 0.1× its time per evaluation.
+//! rest (≈ 30 cycles per link); fused, these add up rather than overlap: the loop is bound by
+//! its operation count and by its chain together (fewer operations at the price of a longer
+//! chain measured slower). Tried and not kept: blocks of eight links ahead (slower), a copy
+//! compiled per small `N` (5 % at N = 6, but 60 kB more FMU, past its 1.5 MB budget). The small-angle chain's constant mass matrix has no such chain at run time.
+//! Against Pinocchio's `aba` through its Python binding: ≈ 0.07–0.08× its time per evaluation.
 //!
 //! **Generalized torques** `τ_k = S_k − S_{k−1}` with the joint moments
 //! `S_i = M_i(alpha_i) + stop_i(alpha_i) + c0 alpha_dot_i` (Eq. 1, end stops, damping; `S_0 = S_N
@@ -282,9 +282,9 @@ impl Lanes for Dual {
     }
 }
 
-/// Links per block of `proximal_moments`: a SIMD pair of directions and of joint laws (blocks of
-/// eight, their arctangents as four pairs, measured slower: the recursion then waits longer
-/// for its first block).
+/// Links per block of `proximal_moments`: a SIMD pair of joint laws (blocks of eight, their
+/// arctangents as four pairs, measured slower: the recursion then waits longer for its first
+/// block).
 const BLOCK: usize = 2;
 
 /// The moments of the joints links `lo … hi` hang from (`hi − lo < BLOCK`; joint `k − 1` for
@@ -547,6 +547,7 @@ pub fn derivative_generic<S: Lanes>(
         *d = c(0.0);
     }
 }
+
 /// `J · (dx, du)` by one dual evaluation: `out` gets the tangents when given, and the
 /// returned value is `⟨w, J · (dx, du)⟩` when `w` is given (0 otherwise).
 #[allow(clippy::too_many_arguments)]
